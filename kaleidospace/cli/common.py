@@ -1,0 +1,65 @@
+"""Shared pieces of the sub-commands: options, N ranges, output."""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import click
+import numpy as np
+
+from ..errors import InvalidInputError
+from ..moduli.validation import check_n
+
+ORIENTATION = click.option("--orientation", "-o", type=click.Choice(["anti", "oriented"]),
+                           default="anti", show_default=True,
+                           help="anti: b_N = -b_0 (M_N^-); oriented: b_N = b_0 (M_N^+).")
+JSON = click.option("--json", "as_json", is_flag=True, help="Print JSON.")
+SEED = click.option("--seed", type=int, default=0, show_default=True,
+                    help="Seed of the random generator (results are reproducible).")
+
+
+def parse_n_range(text: str, minimum: int = 3) -> list[int]:
+    """'6:50' -> [6, ..., 50] (inclusive), '8' -> [8], '6:20:2' -> step 2."""
+    try:
+        parts = [int(p) for p in str(text).split(":")]
+    except ValueError:
+        raise InvalidInputError(f"N range must look like 6:50 or 8, got {text!r}") from None
+    if len(parts) == 1:
+        return [check_n(parts[0], minimum)]
+    if len(parts) not in (2, 3):
+        raise InvalidInputError(f"N range must look like 6:50 or 6:50:2, got {text!r}")
+    lo, hi = check_n(parts[0], minimum), check_n(parts[1], minimum)
+    step = parts[2] if len(parts) == 3 else 1
+    if hi < lo or step < 1:
+        raise InvalidInputError(f"empty N range {text!r}")
+    return list(range(lo, hi + 1, step))
+
+
+def to_jsonable(obj: Any) -> Any:
+    """Recursively turn numpy values, dataclasses and NaN into JSON-friendly values."""
+    if hasattr(obj, "to_dict"):
+        return to_jsonable(obj.to_dict())
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, np.generic):
+        return to_jsonable(obj.item())
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
+    return obj
+
+
+def emit(obj: Any, as_json: bool, text: str | None = None) -> None:
+    """Print ``obj`` as JSON, or ``text`` (default: key: value lines)."""
+    if as_json:
+        click.echo(json.dumps(to_jsonable(obj), indent=2))
+        return
+    if text is None:
+        data = to_jsonable(obj)
+        text = "\n".join(f"{k}: {v}" for k, v in data.items()) if isinstance(data, dict) else str(data)
+    click.echo(text)

@@ -1,0 +1,125 @@
+"""Newton / Gauss-Newton correctors with minimum-norm steps.
+
+The solution sets met here are manifolds (O(3) orbits times fibres), so the Jacobian is
+rectangular or rank deficient; the step is the minimum-norm (pseudo-inverse) Newton step,
+which converges quadratically to *a* nearby point of a smooth solution manifold
+(Ben-Israel 1966; Allgower & Georg, *Introduction to Numerical Continuation Methods*, 2003,
+section 3.3). Model: HomotopyContinuation.jl's ``newton`` with a result object and return code.
+
+Examples
+--------
+>>> import numpy as np
+>>> f = lambda x: np.array([x[0] ** 2 + x[1] ** 2 - 1.0])    # the unit circle
+>>> j = lambda x: np.array([[2 * x[0], 2 * x[1]]])
+>>> r = newton(f, j, np.array([2.0, 0.5]))
+>>> r.success, r.residual < 1e-14
+(True, True)
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from .linalg import min_norm_step
+
+__all__ = ["NewtonCode", "NewtonOptions", "NewtonResult", "newton"]
+
+
+class NewtonCode(str, enum.Enum):
+    """Return codes of :func:`newton`."""
+
+    SUCCESS = "success"
+    MAX_ITERS = "max_iters"
+    DIVERGED = "diverged"
+    NOT_FINITE = "not_finite"
+    STAGNATED = "stagnated"
+
+
+@dataclass(frozen=True)
+class NewtonOptions:
+    """Tuning of :func:`newton`.
+
+    atol : stop when max |F(x)| <= atol.
+    step_tol : stop when |dx| <= step_tol * (1 + |x|) and max |F| <= sqrt(atol)
+        (reached the attainable accuracy).
+    max_iters : iteration limit.
+    max_growth : declare divergence when max |F| exceeds ``max_growth`` times its start value.
+    """
+
+    atol: float = 1e-13
+    step_tol: float = 1e-15
+    max_iters: int = 30
+    max_growth: float = 1e6
+
+    @classmethod
+    def preset(cls, name: str) -> NewtonOptions:
+        """'default', 'fast' (1e-10, 15 iterations) or 'conservative' (1e-14, 60)."""
+        return {"default": cls(), "fast": cls(atol=1e-10, max_iters=15),
+                "conservative": cls(atol=1e-14, max_iters=60)}[name]
+
+
+@dataclass
+class NewtonResult:
+    """Result of :func:`newton`: ``x``, ``residual`` (max |F(x)|), ``iterations``,
+    ``accuracy`` (norm of the last step, an estimate of the distance to the solution set),
+    ``code`` and the residual ``history``."""
+
+    x: np.ndarray
+    residual: float
+    iterations: int
+    accuracy: float
+    code: NewtonCode
+    history: list[float] = field(default_factory=list)
+
+    @property
+    def success(self) -> bool:
+        return self.code == NewtonCode.SUCCESS
+
+
+def newton(residual: Callable[[np.ndarray], np.ndarray], jacobian: Callable, x0: np.ndarray,
+           options: NewtonOptions | None = None, **step_kwargs) -> NewtonResult:
+    """Minimum-norm Newton / Gauss-Newton from ``x0``.
+
+    Parameters
+    ----------
+    residual, jacobian : callables
+        F(x) (m,) and J(x) (m, k), dense array or scipy sparse (then the O(nnz) augmented
+        solve of :func:`~kaleidospace.homotopy.linalg.min_norm_step` is used). Real or complex.
+    x0 : ndarray (k,)
+    options : NewtonOptions
+
+    Returns
+    -------
+    NewtonResult
+    """
+    opt = options or NewtonOptions()
+    x = np.array(x0, dtype=np.result_type(np.asarray(x0).dtype, float), copy=True)
+    f = np.asarray(residual(x))
+    res = float(np.max(np.abs(f))) if f.size else 0.0
+    history = [res]
+    start = max(res, 1e-300)
+    last_step = float("inf")
+    for it in range(opt.max_iters + 1):
+        if not np.isfinite(res) or not np.all(np.isfinite(x)):
+            return NewtonResult(x, res, it, last_step, NewtonCode.NOT_FINITE, history)
+        if res <= opt.atol:
+            return NewtonResult(x, res, it, last_step, NewtonCode.SUCCESS, history)
+        if res > opt.max_growth * max(start, 1.0):
+            return NewtonResult(x, res, it, last_step, NewtonCode.DIVERGED, history)
+        if it == opt.max_iters:
+            break
+        dx = min_norm_step(jacobian(x), -f, **step_kwargs)
+        x = x + dx
+        last_step = float(np.linalg.norm(dx))
+        f = np.asarray(residual(x))
+        new_res = float(np.max(np.abs(f)))
+        history.append(new_res)
+        if last_step <= opt.step_tol * (1.0 + np.linalg.norm(x)) and new_res <= np.sqrt(opt.atol):
+            code = NewtonCode.SUCCESS if new_res <= 10 * opt.atol else NewtonCode.STAGNATED
+            return NewtonResult(x, new_res, it + 1, last_step, code, history)
+        res = new_res
+    return NewtonResult(x, res, opt.max_iters, last_step, NewtonCode.MAX_ITERS, history)
