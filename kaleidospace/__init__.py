@@ -4,8 +4,13 @@ Layers (data flows one way): :mod:`kaleidospace.moduli` (what the space is),
 :mod:`kaleidospace.homotopy` (how to move on it), :mod:`kaleidospace.analysis` (what we learn).
 """
 
-from .errors import (ConvergenceError, GaugeError, InconsistentTorsionError, InvalidInputError,
-                     KaleidospaceError)
+from .errors import (
+                     ConvergenceError,
+                     GaugeError,
+                     InconsistentTorsionError,
+                     InvalidInputError,
+                     KaleidospaceError,
+)
 from .moduli import Configuration, KaleidocycleEquations, KaleidocycleSystem
 
 __version__ = "0.1.0"

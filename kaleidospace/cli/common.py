@@ -61,5 +61,8 @@ def emit(obj: Any, as_json: bool, text: str | None = None) -> None:
         return
     if text is None:
         data = to_jsonable(obj)
-        text = "\n".join(f"{k}: {v}" for k, v in data.items()) if isinstance(data, dict) else str(data)
+        if isinstance(data, dict):
+            text = "\n".join(f"{k}: {v}" for k, v in data.items())
+        else:
+            text = str(data)
     click.echo(text)

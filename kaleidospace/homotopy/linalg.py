@@ -58,14 +58,33 @@ def _band_storage(a: sp.spmatrix) -> tuple[np.ndarray, int, int]:
     return ab, lower, upper
 
 
+#: dense least-squares fallback for singular systems up to this size
+DENSE_FALLBACK_MAX = 6000
+
+
 def solve_bordered(a: sp.spmatrix, rhs: np.ndarray, sites: np.ndarray) -> np.ndarray:
     """Solve the square sparse system ``a x = rhs`` whose unknowns carry ``sites``.
 
     Equations are assumed to carry the same sites as the unknowns (true for the symmetric
     augmented and KKT matrices of this package). O(N) for banded + bordered structure.
-    ``rhs`` may be (n,) or (n, k).
+    ``rhs`` may be (n,) or (n, k). When the banded core or the Schur complement is singular
+    (degenerate configurations), falls back to SuperLU and then to dense least squares
+    (up to DENSE_FALLBACK_MAX unknowns); beyond that the LinAlgError propagates.
     """
     a = sp.csr_matrix(a)
+    try:
+        return _solve_bordered(a, rhs, sites)
+    except (np.linalg.LinAlgError, ValueError):
+        pass
+    try:
+        return spla.splu(a.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(np.asarray(rhs))
+    except RuntimeError:
+        if a.shape[0] > DENSE_FALLBACK_MAX:
+            raise np.linalg.LinAlgError("singular bordered system") from None
+        return np.linalg.lstsq(a.toarray(), rhs, rcond=None)[0]
+
+
+def _solve_bordered(a: sp.csr_matrix, rhs: np.ndarray, sites: np.ndarray) -> np.ndarray:
     perm, nc = zigzag_ordering(sites)
     ap = a[perm][:, perm]
     rp = np.asarray(rhs)[perm]
@@ -117,8 +136,10 @@ def min_norm_step(jac, rhs: np.ndarray, regularisation: float = DEFAULT_REGULARI
         def solve(v):
             return solve_bordered(aug, v, sites)
     else:
-        lu = spla.splu(aug.tocsc(), permc_spec="MMD_AT_PLUS_A")
-        solve = lu.solve
+        try:
+            solve = spla.splu(aug.tocsc(), permc_spec="MMD_AT_PLUS_A").solve
+        except RuntimeError:  # exactly singular even with the regularisation
+            return np.linalg.lstsq(jac.toarray(), rhs, rcond=rcond)[0]
     sol = solve(b)
     for _ in range(refine):
         sol = sol + solve(b - aug @ sol)

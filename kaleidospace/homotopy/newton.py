@@ -19,8 +19,8 @@ Examples
 from __future__ import annotations
 
 import enum
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 
@@ -29,7 +29,7 @@ from .linalg import min_norm_step
 __all__ = ["NewtonCode", "NewtonOptions", "NewtonResult", "newton"]
 
 
-class NewtonCode(str, enum.Enum):
+class NewtonCode(enum.StrEnum):
     """Return codes of :func:`newton`."""
 
     SUCCESS = "success"

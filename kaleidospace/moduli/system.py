@@ -145,7 +145,7 @@ class KaleidocycleSystem:
 
     def substitute(self, x: np.ndarray) -> np.ndarray:
         """Evaluate the equations exactly (sympy) at a point; for checks on small N."""
-        subs = dict(zip(self.variables, [sympy.Float(float(v), 30) for v in x]))
+        subs = dict(zip(self.variables, [sympy.Float(float(v), 30) for v in x], strict=True))
         return np.array([float(e.xreplace(subs)) for e in self.equations])
 
     # ------------------------------------------------------------------ display
