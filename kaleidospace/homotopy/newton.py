@@ -37,6 +37,7 @@ class NewtonCode(enum.StrEnum):
     DIVERGED = "diverged"
     NOT_FINITE = "not_finite"
     STAGNATED = "stagnated"
+    SINGULAR = "singular"
 
 
 @dataclass(frozen=True)
@@ -112,7 +113,10 @@ def newton(residual: Callable[[np.ndarray], np.ndarray], jacobian: Callable, x0:
             return NewtonResult(x, res, it, last_step, NewtonCode.DIVERGED, history)
         if it == opt.max_iters:
             break
-        dx = min_norm_step(jacobian(x), -f, **step_kwargs)
+        try:
+            dx = min_norm_step(jacobian(x), -f, **step_kwargs)
+        except np.linalg.LinAlgError:
+            return NewtonResult(x, res, it, last_step, NewtonCode.SINGULAR, history)
         x = x + dx
         last_step = float(np.linalg.norm(dx))
         f = np.asarray(residual(x))

@@ -1,0 +1,432 @@
+r"""Discrete Frenet frames, curvature and torsion angles of discrete space curves.
+
+Conventions (paper, section "Hinged network and discrete space curve"):
+
+* tangent (def:tangent): :math:`T_n = (\gamma_{n+1} - \gamma_n) / \varepsilon_n`;
+* Frenet binormal (def:normal_binormal): :math:`B_n = T_{n-1} \times T_n / |T_{n-1} \times T_n|`,
+  or :math:`B_{n-1}` when :math:`T_{n-1} \times T_n = 0` (for :math:`n = 0` we take the first
+  non-degenerate :math:`B_k`, :math:`k > 0`: the paper's rule for :math:`n < 0` read forwards
+  round the closed curve);
+* the **modified frame** :math:`\Phi_n = [T_n, \widetilde N_n, b_n] \in SO(3)`,
+  :math:`b_0 = B_0`, :math:`b_n = \pm B_n` such that
+  :math:`\langle b_n \times b_{n-1}, T_{n-1}\rangle \ge 0` and
+  :math:`\langle b_{n-1}, b_n\rangle \ne -1`, :math:`\widetilde N_n = b_n \times T_n`;
+* (def:discrete_frenet_eq) :math:`\Phi_{n+1} = \Phi_n L_n`,
+  :math:`L_n = R_1(-\nu_{n+1}) R_3(\kappa_{n+1})`, with the signed curvature angle
+  :math:`\kappa_n \in [-\pi, \pi)` and the torsion angle :math:`\nu_n \in [0, \pi)`. By
+  (def:angle), :math:`\cos\kappa_n = \langle T_n, T_{n-1}\rangle`,
+  :math:`\sin\kappa_n = -\langle T_{n-1}, \widetilde N_n\rangle`,
+  :math:`\cos\nu_n = \langle b_n, b_{n-1}\rangle`,
+  :math:`\sin\nu_n = \langle b_n, \widetilde N_{n-1}\rangle`; the sign rule for :math:`b_n` is
+  exactly :math:`\sin\nu_n \ge 0`.
+
+The angles are computed with ``atan2`` from these inner products, which needs only
+:math:`\langle T_{n-1}, b_n\rangle = 0`; it does **not** need the ordinary curvature
+:math:`|T_{n-1} \times T_n|` to be non-zero, so the frame and the angles pass continuously
+through states where an ordinary curvature vanishes (the Frenet :math:`B_n` flips there, the
+modified :math:`b_n` does not; :math:`B_n = \operatorname{sign}(\sin\kappa_n)\, b_n`).
+
+**Hinges and curves.** For the Darboux form (eqn:Darboux_form) of hinges :math:`\beta_n`,
+:math:`T_{n-1} = \beta_n \times \beta_{n-1} / |\beta_n \times \beta_{n-1}|`, so
+:math:`\langle \beta_n \times \beta_{n-1}, T_{n-1}\rangle > 0`: the hinges themselves satisfy the
+sign rule and :math:`\Phi_n = [T_n, \beta_n \times T_n, \beta_n]` is a modified frame
+(:func:`frame_from_hinges`, the *hinge convention*). The paper's normalisation
+:math:`b_0 = B_0` differs from it by the global sign
+:math:`\sigma = \operatorname{sign}\sin\kappa_0 = \operatorname{sign}\det(s\beta_{N-1}, \beta_0,
+\beta_1)`: the frame of the curve (:func:`frame_from_curve`) has :math:`b_n = \sigma \beta_n`
+for all n, and the same orientation :math:`b_N = s\, b_0` as the hinges. Flipping the global
+sign maps :math:`\kappa \to -\kappa` and keeps :math:`\nu`.
+
+For a closed curve of length N the frame is quasi-periodic:
+:math:`\Phi_{n+N} = \Phi_n D_s`, :math:`D_s = \mathrm{diag}(1, s, s)` (the rotation by
+:math:`\pi` about :math:`T_n` when anti-oriented), so :math:`L_{n+N} = D_s L_n D_s`, i.e.
+:math:`\nu_{n+N} = \nu_n` but :math:`\kappa_{n+N} = s\,\kappa_n` (:math:`\sin\kappa_n =
+-\langle T_{n-1}, \widetilde N_n\rangle` and :math:`\widetilde N_{n+N} = s\widetilde N_n`): the
+signed curvature angle is *anti*-periodic for an anti-oriented frame. Arrays of angles hold
+:math:`\kappa_0..\kappa_{N-1}` and :math:`\nu_0..\nu_{N-1}`; :math:`\kappa_N = s\kappa_0`,
+:math:`\nu_N = \nu_0`.
+
+Examples
+--------
+>>> import numpy as np
+>>> from kaleidospace.moduli import darboux_curve
+>>> t = 2 * np.pi * np.arange(7) / 7
+>>> b = np.stack([0.6 * np.cos(t), 0.6 * np.sin(t), np.full(7, 0.8)], axis=1)  # a helix
+>>> fr = frame_from_hinges(b, "oriented")
+>>> bool(np.allclose(np.cos(fr.torsion_angle), np.einsum("ij,ij->i", b, np.roll(b, 1, 0))))
+True
+>>> rt = frame_round_trip(b, "oriented")
+>>> rt.hinge_error < 1e-12 and rt.curve_error < 1e-12
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InvalidInputError
+from ..moduli.curve import DEGENERATE_CROSS_TOL, darboux_curve
+from ..moduli.validation import check_hinges, check_orientation, orientation_sign
+
+__all__ = [
+    "Frame", "CurveReconstruction", "FrameRoundTrip", "rotation_1", "rotation_3",
+    "frame_transport", "tangents", "frame_from_hinges", "frame_from_curve",
+    "frame_angles", "reconstruct_curve", "frame_round_trip", "hinge_frame_sign",
+]
+
+
+# ---------------------------------------------------------------------------- rotations
+def rotation_1(theta: np.ndarray | float) -> np.ndarray:
+    r""":math:`R_1(\theta)`, rotation about :math:`e_1`; vectorised, shape (..., 3, 3)."""
+    th = np.asarray(theta, dtype=float)
+    c, s = np.cos(th), np.sin(th)
+    o, z = np.ones_like(th), np.zeros_like(th)
+    return np.stack([np.stack([o, z, z], -1), np.stack([z, c, -s], -1),
+                     np.stack([z, s, c], -1)], -2)
+
+
+def rotation_3(theta: np.ndarray | float) -> np.ndarray:
+    r""":math:`R_3(\theta)`, rotation about :math:`e_3`; vectorised, shape (..., 3, 3)."""
+    th = np.asarray(theta, dtype=float)
+    c, s = np.cos(th), np.sin(th)
+    o, z = np.ones_like(th), np.zeros_like(th)
+    return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1),
+                     np.stack([z, z, o], -1)], -2)
+
+
+def frame_transport(kappa_next: np.ndarray | float, nu_next: np.ndarray | float) -> np.ndarray:
+    r""":math:`L_n = R_1(-\nu_{n+1}) R_3(\kappa_{n+1})` (def:discrete_frenet_eq), (..., 3, 3)."""
+    return rotation_1(-np.asarray(nu_next, dtype=float)) @ rotation_3(kappa_next)
+
+
+# ---------------------------------------------------------------------------- the frame
+@dataclass(frozen=True)
+class Frame:
+    r"""The modified frame :math:`\Phi_n = [T_n, \widetilde N_n, b_n]` of a closed curve.
+
+    Attributes
+    ----------
+    tangent, normal, binormal : ndarray (N, 3)
+        :math:`T_n`, :math:`\widetilde N_n = b_n \times T_n`, :math:`b_n` for n = 0..N-1.
+    sign : int
+        Orientation of b: :math:`b_N = s\, b_0` (+1 oriented, -1 anti-oriented).
+    curvature_angle : ndarray (N,)
+        Signed :math:`\kappa_n \in [-\pi, \pi)`, angle from :math:`T_{n-1}` to :math:`T_n`.
+    torsion_angle : ndarray (N,)
+        :math:`\nu_n \in [0, \pi)`, angle from :math:`b_{n-1}` to :math:`b_n`.
+    segment_length : ndarray (N,)
+        :math:`\varepsilon_n = |\gamma_{n+1} - \gamma_n|` (for a frame of hinges: the ``eps``
+        passed in).
+    method : str
+        ``'hinges'`` (hinge convention) or ``'curve'`` (def:normal_binormal, paper's sign).
+    degenerate : tuple of int
+        Indices n where :math:`|T_{n-1} \times T_n|` was below the tolerance and the Frenet
+        :math:`B_n` was taken from a neighbour (only for ``method='curve'``).
+    closure_error : float
+        :math:`|\gamma_N - \gamma_0|` of the curve the frame came from.
+    """
+
+    tangent: np.ndarray
+    normal: np.ndarray
+    binormal: np.ndarray
+    sign: int
+    curvature_angle: np.ndarray
+    torsion_angle: np.ndarray
+    segment_length: np.ndarray
+    method: str
+    degenerate: tuple[int, ...] = field(default=())
+    closure_error: float = 0.0
+
+    @property
+    def n(self) -> int:
+        return int(self.tangent.shape[0])
+
+    @property
+    def orientation(self) -> str:
+        return "oriented" if self.sign == 1 else "anti"
+
+    @property
+    def matrices(self) -> np.ndarray:
+        r""":math:`\Phi_n` as (N, 3, 3) arrays with columns :math:`T_n, \widetilde N_n, b_n`."""
+        return np.stack([self.tangent, self.normal, self.binormal], axis=-1)
+
+    @property
+    def hinges(self) -> np.ndarray:
+        """The frame's :math:`b_n` (N, 3): hinges of a Kaleidocycle."""
+        return self.binormal.copy()
+
+    def orthonormality_error(self) -> float:
+        r"""max over n of :math:`\|\Phi_n^T \Phi_n - I\|_\max` and :math:`|\det\Phi_n - 1|`."""
+        phi = self.matrices
+        e1 = np.abs(np.einsum("nji,njk->nik", phi, phi) - np.eye(3)).max()
+        e2 = np.abs(np.linalg.det(phi) - 1.0).max()
+        return float(max(e1, e2))
+
+    def to_dict(self) -> dict:
+        return {"n": self.n, "orientation": self.orientation, "method": self.method,
+                "curvature_angle": self.curvature_angle.tolist(),
+                "torsion_angle": self.torsion_angle.tolist(),
+                "segment_length": self.segment_length.tolist(),
+                "degenerate": list(self.degenerate), "closure_error": self.closure_error,
+                "orthonormality_error": self.orthonormality_error()}
+
+
+def _previous(a: np.ndarray, s: float) -> np.ndarray:
+    """a_{n-1} for n = 0..N-1 with a_{-1} = s a_{N-1}."""
+    p = np.roll(a, 1, axis=0)
+    p[0] = s * a[-1]
+    return p
+
+
+def frame_angles(tangent: np.ndarray, normal: np.ndarray, binormal: np.ndarray,
+                 sign: int) -> tuple[np.ndarray, np.ndarray]:
+    r"""Signed curvature angles :math:`\kappa_n \in [-\pi, \pi)` and torsion angles
+    :math:`\nu_n \in [0, \pi)` of a modified frame (def:discrete_frenet_eq, def:angle).
+
+    :math:`\kappa_n = \operatorname{atan2}(-\langle T_{n-1}, \widetilde N_n\rangle,
+    \langle T_{n-1}, T_n\rangle)`, :math:`\nu_n = \operatorname{atan2}(\langle b_n,
+    \widetilde N_{n-1}\rangle, \langle b_n, b_{n-1}\rangle)`, n = 0..N-1, with
+    :math:`\Phi_{-1} = \Phi_{N-1} D_s`. Vectorised, O(N).
+    """
+    t_prev = _previous(tangent, 1.0)
+    n_prev = _previous(normal, float(sign))
+    b_prev = _previous(binormal, float(sign))
+    kappa = np.arctan2(-np.einsum("ij,ij->i", t_prev, normal),
+                       np.einsum("ij,ij->i", t_prev, tangent))
+    kappa = np.where(kappa >= np.pi, kappa - 2 * np.pi, kappa)
+    sin_nu = np.einsum("ij,ij->i", binormal, n_prev)
+    # the sign rule makes sin(nu) >= 0; only round-off can make it negative
+    nu = np.arctan2(np.maximum(sin_nu, 0.0), np.einsum("ij,ij->i", binormal, b_prev))
+    return kappa, nu
+
+
+def tangents(hinges: np.ndarray, sign: int) -> np.ndarray:
+    r"""Darboux tangents :math:`T_n = b_{n+1} \times b_n / |b_{n+1} \times b_n|`
+    (eqn:Darboux_form), n = 0..N-1, :math:`b_N = s\, b_0`.
+
+    Raises
+    ------
+    InvalidInputError
+        If some :math:`b_{n+1} \times b_n` vanishes.
+    """
+    b = np.asarray(hinges, dtype=float)
+    nxt = np.roll(b, -1, axis=0)
+    nxt[-1] = sign * b[0]
+    cr = np.cross(nxt, b)
+    norms = np.linalg.norm(cr, axis=1)
+    if np.any(norms < DEGENERATE_CROSS_TOL):
+        k = int(np.argmin(norms))
+        raise InvalidInputError(f"the tangent T_{k} is undefined: b_{k + 1} x b_{k} = 0")
+    return cr / norms[:, None]
+
+
+def hinge_frame_sign(hinges: np.ndarray, orientation: str | int) -> int:
+    r""":math:`\sigma` with :math:`b_n = \sigma\beta_n` for the paper's :math:`b_0 = B_0`:
+    :math:`\operatorname{sign}\det(s\beta_{N-1}, \beta_0, \beta_1)` (= sign of
+    :math:`\sin\kappa_0` in the hinge convention; +1 when it vanishes)."""
+    b = np.asarray(hinges, dtype=float)
+    s = orientation_sign(check_orientation(orientation))
+    d = float(np.linalg.det(np.stack([s * b[-1], b[0], b[1]])))
+    return -1 if d < 0 else 1
+
+
+def frame_from_hinges(hinges: np.ndarray, orientation: str | int, eps: float = 1.0,
+                      paper_sign: bool = False) -> Frame:
+    r"""Modified frame of the Darboux curve :math:`\gamma^{b,\varepsilon}` of hinges.
+
+    Parameters
+    ----------
+    hinges : array_like (N, 3)
+        Unit vectors :math:`\beta_n` with :math:`\beta_{n+1} \times \beta_n \ne 0`.
+    orientation : {'oriented', 'anti'}
+    eps : float
+        Segment length (only stored).
+    paper_sign : bool
+        ``False`` (default): the hinge convention :math:`b_n = \beta_n`. ``True``: the paper's
+        :math:`b_0 = B_0`, i.e. :math:`b_n = \sigma\beta_n` (:func:`hinge_frame_sign`); this is
+        what :func:`frame_from_curve` returns for the Darboux curve.
+
+    Returns
+    -------
+    Frame
+        ``method='hinges'``. Valid where an ordinary curvature vanishes.
+    """
+    s = orientation_sign(check_orientation(orientation))
+    b = check_hinges(hinges)
+    if paper_sign:
+        b = hinge_frame_sign(b, s) * b
+    t = tangents(b, s)
+    nrm = np.cross(b, t)
+    kappa, nu = frame_angles(t, nrm, b, s)
+    return Frame(t, nrm, b, s, kappa, nu, np.full(b.shape[0], float(eps)), "hinges")
+
+
+def frame_from_curve(gamma: np.ndarray, endpoint: bool = True,
+                     degenerate_tol: float = 1e-12) -> Frame:
+    r"""Modified frame of a closed discrete curve by def:normal_binormal and the sign rule.
+
+    Parameters
+    ----------
+    gamma : array_like
+        ``endpoint=True`` (default): :math:`\gamma_0..\gamma_N`, shape (N+1, 3), as returned by
+        :func:`~kaleidospace.moduli.curve.darboux_curve`; :math:`T_{N-1}` uses the given
+        :math:`\gamma_N` and the curve is continued periodically (its closure error is
+        reported, not enforced). ``endpoint=False``: the N vertices :math:`\gamma_0..\gamma_{N-1}`
+        of a closed curve.
+    degenerate_tol : float
+        :math:`|T_{n-1} \times T_n|` below this counts as zero (Frenet :math:`B_n` taken from
+        a neighbour, see the module docstring); the indices are reported in ``degenerate``.
+
+    Returns
+    -------
+    Frame
+        ``method='curve'``; ``sign`` is the detected orientation (:math:`b_N = \pm b_0`).
+
+    Raises
+    ------
+    InvalidInputError
+        For coincident consecutive vertices, or a straight curve (no Frenet binormal at all).
+    """
+    g = np.asarray(gamma, dtype=float)
+    if g.ndim != 2 or g.shape[1] != 3 or g.shape[0] < 3 + (1 if endpoint else 0):
+        raise InvalidInputError(f"gamma must have shape (M, 3) with enough points, got {g.shape}")
+    if not np.all(np.isfinite(g)):
+        raise InvalidInputError("gamma has non-finite entries")
+    verts = g[:-1] if endpoint else g
+    end = g[-1] if endpoint else g[0]
+    n = verts.shape[0]
+    steps = np.vstack([verts[1:], end[None]]) - verts
+    lengths = np.linalg.norm(steps, axis=1)
+    if np.any(lengths <= 0.0):
+        k = int(np.argmin(lengths))
+        raise InvalidInputError(f"gamma_{k} = gamma_{k + 1}: the tangent is undefined")
+    t = steps / lengths[:, None]
+    cr = np.cross(_previous(t, 1.0), t)  # T_{n-1} x T_n, T_{-1} = T_{N-1}
+    crn = np.linalg.norm(cr, axis=1)
+    good = crn > degenerate_tol
+    if not good.any():
+        raise InvalidInputError("the curve is straight: no Frenet binormal is defined")
+    big_b = np.zeros_like(cr)
+    big_b[good] = cr[good] / crn[good, None]
+    first = int(np.argmax(good))
+    if not good[0]:
+        big_b[0] = big_b[first]
+    for k in range(1, n):  # B_n = B_{n-1} where T_{n-1} x T_n = 0 (sequential by definition)
+        if not good[k]:
+            big_b[k] = big_b[k - 1]
+    # modified binormals b_0 = B_0, b_n = +-B_n by the sign rule, for n = 1..N (B_N = B_0)
+    b_ext = np.empty((n + 1, 3))
+    b_ext[0] = big_b[0]
+    t_ext = np.vstack([t, t[:1]])
+    big_ext = np.vstack([big_b, big_b[:1]])
+    for k in range(1, n + 1):
+        cand, prev = big_ext[k], b_ext[k - 1]
+        test = float(np.dot(np.cross(cand, prev), t_ext[k - 1]))
+        if abs(test) > degenerate_tol:
+            b_ext[k] = cand if test > 0 else -cand
+        else:  # b_n = +-b_{n-1}: choose <b_{n-1}, b_n> = +1, never -1
+            b_ext[k] = cand if np.dot(cand, prev) >= 0 else -cand
+    s = 1 if float(np.dot(b_ext[n], b_ext[0])) > 0 else -1
+    b = b_ext[:n]
+    nrm = np.cross(b, t)
+    kappa, nu = frame_angles(t, nrm, b, s)
+    return Frame(t, nrm, b, s, kappa, nu, lengths, "curve",
+                 tuple(int(k) for k in np.flatnonzero(~good)),
+                 float(np.linalg.norm(end - verts[0])) if endpoint else 0.0)
+
+
+# ---------------------------------------------------------------------------- reconstruction
+@dataclass(frozen=True)
+class CurveReconstruction:
+    r"""Curve and frames rebuilt from :math:`(\Phi_0, \kappa, \nu, \varepsilon)`.
+
+    ``gamma`` (N+1, 3) holds :math:`\gamma_0..\gamma_N`, ``frames`` (N+1, 3, 3)
+    :math:`\Phi_0..\Phi_N`, ``monodromy`` :math:`\Phi_0^T \Phi_N` (= diag(1, s, s) for a
+    closed curve of orientation s), ``closure_error`` :math:`|\gamma_N - \gamma_0|`.
+    """
+
+    gamma: np.ndarray
+    frames: np.ndarray
+    monodromy: np.ndarray
+    closure_error: float
+
+    def to_dict(self) -> dict:
+        return {"gamma": self.gamma.tolist(), "monodromy": self.monodromy.tolist(),
+                "closure_error": self.closure_error}
+
+
+def reconstruct_curve(phi0: np.ndarray, kappa: np.ndarray, nu: np.ndarray,
+                      eps: np.ndarray | float = 1.0, gamma0: np.ndarray | None = None,
+                      sign: int = 1) -> CurveReconstruction:
+    r"""Integrate (def:discrete_frenet_eq) :math:`\Phi_{n+1} = \Phi_n R_1(-\nu_{n+1})
+    R_3(\kappa_{n+1})` and :math:`\gamma_{n+1} = \gamma_n + \varepsilon_n T_n`.
+
+    Parameters
+    ----------
+    phi0 : (3, 3) the frame :math:`\Phi_0` (columns :math:`T_0, \widetilde N_0, b_0`).
+    kappa, nu : (N,) angles :math:`\kappa_0..\kappa_{N-1}`, :math:`\nu_0..\nu_{N-1}`, read
+        periodically (:math:`\kappa_N = \kappa_0`), as stored in :class:`Frame`.
+    eps : segment lengths (scalar or (N,)).
+    gamma0 : start point (default 0).
+    """
+    kappa = np.asarray(kappa, dtype=float)
+    nu = np.asarray(nu, dtype=float)
+    n = kappa.size
+    eps_arr = np.broadcast_to(np.asarray(eps, dtype=float), (n,))
+    k_next = np.roll(kappa, -1)
+    k_next[-1] = sign * kappa[0]  # kappa_N = s kappa_0
+    lmat = frame_transport(k_next, np.roll(nu, -1))  # L_n uses index n+1
+    frames = np.empty((n + 1, 3, 3))
+    frames[0] = np.asarray(phi0, dtype=float)
+    for k in range(n):
+        frames[k + 1] = frames[k] @ lmat[k]
+    steps = eps_arr[:, None] * frames[:-1, :, 0]
+    start = np.zeros(3) if gamma0 is None else np.asarray(gamma0, dtype=float)
+    gamma = start + np.vstack([np.zeros(3), np.cumsum(steps, axis=0)])
+    return CurveReconstruction(gamma, frames, frames[0].T @ frames[-1],
+                               float(np.linalg.norm(gamma[-1] - gamma[0])))
+
+
+@dataclass(frozen=True)
+class FrameRoundTrip:
+    r"""Errors of the round trips hinges -> curve -> frame -> hinges and
+    frame -> (kappa, nu) -> curve.
+
+    ``sigma`` is the global sign with (frame of the curve).b = sigma * hinges;
+    ``hinge_error`` = max |b_frame - sigma * hinges|; ``curve_error`` = max |reconstructed
+    gamma - Darboux gamma|; ``monodromy_error`` = max |Phi_0^T Phi_N - diag(1, s, s)|;
+    ``orientation_ok``: the curve's frame has the orientation of the hinges; ``angle_error``:
+    max difference of (kappa, nu) between the curve frame and sigma-adjusted hinge frame.
+    """
+
+    sigma: int
+    hinge_error: float
+    curve_error: float
+    monodromy_error: float
+    angle_error: float
+    orientation_ok: bool
+
+    def to_dict(self) -> dict:
+        return dict(self.__dict__)
+
+
+def frame_round_trip(hinges: np.ndarray, orientation: str | int,
+                     eps: float = 1.0) -> FrameRoundTrip:
+    """Run both round trips on hinges (see :class:`FrameRoundTrip`)."""
+    s = orientation_sign(check_orientation(orientation))
+    b = check_hinges(hinges)
+    gamma = darboux_curve(b, s, eps=eps)
+    fr = frame_from_curve(gamma)
+    sigma = hinge_frame_sign(b, s)
+    hinge_error = float(np.abs(fr.binormal - sigma * b).max())
+    rec = reconstruct_curve(fr.matrices[0], fr.curvature_angle, fr.torsion_angle,
+                            fr.segment_length, gamma[0], fr.sign)
+    curve_error = float(np.abs(rec.gamma - gamma).max())
+    mono = float(np.abs(rec.monodromy - np.diag([1.0, fr.sign, fr.sign])).max())
+    hf = frame_from_hinges(b, s, eps=eps, paper_sign=True)
+    dk = np.angle(np.exp(1j * (hf.curvature_angle - fr.curvature_angle)))
+    angle_error = float(max(np.abs(dk).max(),
+                            np.abs(hf.torsion_angle - fr.torsion_angle).max()))
+    return FrameRoundTrip(sigma, hinge_error, curve_error, mono, angle_error, fr.sign == s)

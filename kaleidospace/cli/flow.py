@@ -1,0 +1,70 @@
+"""``kaleidospace flow``: the turning-over motion of an extreme Kaleidocycle."""
+
+from __future__ import annotations
+
+import math
+
+import click
+
+from ..errors import InvalidInputError
+from ..moduli.validation import check_n
+from .common import JSON, ORIENTATION, SEED, emit
+
+
+@click.command("flow")
+@click.argument("n", type=int)
+@ORIENTATION
+@click.option("--equation", type=click.Choice(["mkdv", "sine-gordon"]), default=None,
+              help="Flow: semi-discrete mKdV (condition:kappa_psi2) or sine-Gordon "
+                   "(condition:kappa_psi1). Default: mkdv when oriented, sine-gordon when anti.")
+@click.option("--periods", type=float, default=1.0, show_default=True,
+              help="Number of periods to integrate.")
+@click.option("--rtol", type=float, default=1e-11, show_default=True,
+              help="Relative tolerance of solve_ivp (DOP853).")
+@click.option("--atol", type=float, default=1e-12, show_default=True,
+              help="Absolute tolerance of solve_ivp (DOP853).")
+@click.option("--singular", type=click.Choice(["auto", "raise", "gauge"]), default="auto",
+              show_default=True,
+              help="Singular periodic system for w: auto = gauge for oriented sine-Gordon "
+                   "(sum sin w_n = 0, conjecture item 3), raise otherwise.")
+@click.option("--project", is_flag=True,
+              help="Re-project onto the fibre (Newton, c fixed) at every output time.")
+@SEED
+@JSON
+def flow_command(n: int, orientation: str, equation: str | None, periods: float, rtol: float,
+                 atol: float, singular: str, project: bool, seed: int, as_json: bool) -> None:
+    """Integrate the flow from the extreme N-Kaleidocycle (c = c*_N on M_N^- or -c*_N on
+    M_N^+, odd N) and report its period, the drift of the invariants and the return distance
+    modulo O(3)."""
+    check_n(n, 6)
+    if not (periods > 0 and math.isfinite(periods)):
+        raise InvalidInputError(f"--periods must be a positive number, got {periods!r}")
+    from ..analysis.flows import default_equation, flow_orbit
+    from ..homotopy.extreme import extreme_configuration
+    ext = extreme_configuration(n, orientation, seed=seed)
+    eqn = equation or default_equation(orientation)
+    res = flow_orbit(ext.configuration, eqn, periods=periods, rtol=rtol, atol=atol,
+                     project=project, singular=singular)
+    out = {"n": n, "orientation": orientation, "equation": eqn, "c": res.c,
+           "c_star": ext.c_star, "period": res.period, "periods": periods,
+           "return_distance": res.return_distance, "max_drift": res.max_drift,
+           "period_shift": res.period_shift, "shift_time": res.shift_time,
+           "return_det": res.return_det,
+           "method": res.method, "rtol": rtol, "atol": atol,
+           "projected": project, "singular": singular, "gauge": res.gauge, "seed": seed,
+           "nfev": res.nfev, "success": res.success,
+           "notes": res.notes}
+    text = None
+    if not as_json:
+        lines = [f"N = {n} {orientation}, {eqn}, c = {res.c:.15g}",
+                 f"period (mod O(3)): {res.period} (det Q = {res.return_det})",
+                 f"return modulo n -> n + {res.period_shift} at t = {res.shift_time}",
+                 f"return distance mod O(3) after {periods:g} "
+                 f"period(s): {res.return_distance:.3g}"]
+        lines += [f"drift {k}: {v:.3g}" for k, v in res.max_drift.items()]
+        lines += [f"note: {s}" for s in res.notes]
+        text = "\n".join(lines)
+    emit(out, as_json, text)
+
+
+COMMANDS = (flow_command,)
