@@ -290,13 +290,16 @@ def second_order(eq: KaleidocycleEquations, x: np.ndarray, lam: np.ndarray, sens
 
 def critical_point(n: int, orientation: str, sense: int, x0: np.ndarray | None = None,
                    rng: np.random.Generator | None = None, max_ascent: int = 300,
-                   max_escapes: int = 3, second_order_check: bool = True) -> CriticalPoint:
+                   max_escapes: int = 3, second_order_check: bool = True,
+                   warm_polish: bool = False) -> CriticalPoint:
     """One critical point of sense * c on M_N^{orientation} from one start.
 
-    ``x0`` (gauge unknowns incl. c) or a random start from ``rng``.
+    ``x0`` (gauge unknowns incl. c) or a random start from ``rng``. ``warm_polish``: ``x0`` is
+    already close to the extreme (a warm start); try the KKT polish before any ascent.
     """
     rng = rng or np.random.default_rng(0)
     eq = KaleidocycleEquations(n, orientation, gauge=True)
+    warm = x0 is not None and warm_polish
     if x0 is None:
         x0 = _random_start(eq, rng)
         if x0 is None:
@@ -308,8 +311,14 @@ def critical_point(n: int, orientation: str, sense: int, x0: np.ndarray | None =
     steps = its_total = 0
     point = None
     for escape in range(max_escapes + 1):
-        x, lam, more, gn = _sqp_ascent(eq, x, sense, max_ascent)
-        steps += more
+        if escape == 0 and warm:
+            # a warm start (e.g. from a neighbouring N) is polished directly; the second-order
+            # check below still decides whether it is accepted as a local extremum
+            lam, _ = _augmented_multipliers(eq, x, sense)
+            gn = float("nan")
+        else:
+            x, lam, more, gn = _sqp_ascent(eq, x, sense, max_ascent)
+            steps += more
         if abs(x[-1]) > 1 - DEGENERATE_C_TOL:
             feas = float(np.max(np.abs(eq.residual(x))))
             return CriticalPoint(float(x[-1]), x, lam, np.inf, feas, False, 0, np.zeros(0),
@@ -318,6 +327,8 @@ def critical_point(n: int, orientation: str, sense: int, x0: np.ndarray | None =
                                  "become parallel, the curve degenerates)", degenerate=True)
         xk, lamk, res, its, ok = _kkt_newton(eq, x, lam, sense, r, max_iters=20)
         its_total += its
+        if (not ok or abs(xk[-1]) >= 1) and escape == 0 and warm:
+            continue
         if not ok or abs(xk[-1]) >= 1:
             feas = float(np.max(np.abs(eq.residual(x))))
             return CriticalPoint(float(x[-1]), x, lam, res, feas, False, 0, np.zeros(0), steps,
@@ -392,7 +403,7 @@ def extreme_value(n: int, orientation: str = "anti", starts: int = 4, seed: int 
     points: list[CriticalPoint] = []
     if x0 is not None:
         points.append(critical_point(n, orientation, sense, x0=np.asarray(x0, dtype=float),
-                                     rng=np.random.default_rng([seed, 10**6])))
+                                     rng=np.random.default_rng([seed, 10**6]), warm_polish=True))
     for k in range(int(starts)):
         points.append(critical_point(n, orientation, sense, rng=np.random.default_rng([seed, k])))
     good = [p for p in points if p.converged and p.is_local_extremum and p.kkt_residual < 1e-10]
@@ -489,14 +500,15 @@ def refine_extreme(result: ExtremeResult, digits: int, max_iters: int = 12) -> E
 
 
 # ---------------------------------------------------------------------------- bisection
-def _fibre_feasible(n, orientation, c, start_b, rng, tol=1e-12, tries=3):
+def _fibre_feasible(n, orientation, c, start_b, rng, tol=1e-12, tries=2, max_iters=20):
     eq = KaleidocycleEquations(n, orientation, c=c)
     best = np.inf
     best_b = None
     for t in range(tries):
         b = start_b + (0 if t == 0 else 1e-3 * t) * rng.normal(size=start_b.shape)
         b = b / np.linalg.norm(b, axis=1)[:, None]
-        res = newton(eq.residual, eq.jacobian, eq.join(b), NewtonOptions(atol=tol, max_iters=40),
+        opts = NewtonOptions(atol=tol, max_iters=max_iters, stagnation_window=4)
+        res = newton(eq.residual, eq.jacobian, eq.join(b), opts,
                      row_sites=eq.row_sites, col_sites=eq.column_sites)
         if res.residual < best:
             best = res.residual

@@ -49,12 +49,15 @@ class NewtonOptions:
         (reached the attainable accuracy).
     max_iters : iteration limit.
     max_growth : declare divergence when max |F| exceeds ``max_growth`` times its start value.
+    stagnation_window : if > 0, stop with ``stagnated`` when max |F| has not halved over this
+        many iterations (a least-squares point with F != 0, e.g. an empty fibre); 0 = off.
     """
 
     atol: float = 1e-13
     step_tol: float = 1e-15
     max_iters: int = 30
     max_growth: float = 1e6
+    stagnation_window: int = 0
 
     @classmethod
     def preset(cls, name: str) -> NewtonOptions:
@@ -126,4 +129,7 @@ def newton(residual: Callable[[np.ndarray], np.ndarray], jacobian: Callable, x0:
             code = NewtonCode.SUCCESS if new_res <= 10 * opt.atol else NewtonCode.STAGNATED
             return NewtonResult(x, new_res, it + 1, last_step, code, history)
         res = new_res
+        w = opt.stagnation_window
+        if w and len(history) > w and res > 0.5 * history[-1 - w] and res > opt.atol:
+            return NewtonResult(x, res, it + 1, last_step, NewtonCode.STAGNATED, history)
     return NewtonResult(x, res, opt.max_iters, last_step, NewtonCode.MAX_ITERS, history)
