@@ -94,8 +94,9 @@ def main() -> None:
     t = time.perf_counter()
     rs = extreme_sequence(range(6, 51))
     dt = time.perf_counter() - t
+    maxima = all(r.local_extremum for r in rs)
     print(f"all N = 6..50 by continuation in N: {dt:.2f} s, max KKT residual "
-          f"{max(r.residual for r in rs):.1e}, all local maxima: {all(r.local_extremum for r in rs)}")
+          f"{max(r.residual for r in rs):.1e}, all local maxima: {maxima}")
     ref = rs[-1]
     for n in (100, 500, 1000):
         t = time.perf_counter()
