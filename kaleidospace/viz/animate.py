@@ -1,0 +1,126 @@
+r"""Animations of the turning-over motion (fig:turning) written to GIF (Pillow) or MP4 (ffmpeg).
+
+Matplotlib's Agg backend renders every frame; ``PillowWriter`` (Pillow ships with matplotlib)
+writes GIF, ``FFMpegWriter`` writes MP4 when an ``ffmpeg`` executable is on the PATH.
+"""
+
+from __future__ import annotations
+
+import shutil
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib import animation
+
+from ..errors import InvalidInputError
+from .motion import Motion
+from .render import (
+    LAYERS,
+    draw_centre_curve,
+    draw_hinges,
+    draw_linkage,
+    draw_strip,
+    principal_rotation,
+    rotate_linkage,
+    set_equal_limits,
+)
+
+__all__ = ["AnimationResult", "animate_motion", "ffmpeg_available"]
+
+
+def ffmpeg_available() -> bool:
+    """True when an ``ffmpeg`` executable is on the PATH (needed for MP4)."""
+    return shutil.which("ffmpeg") is not None
+
+
+@dataclass
+class AnimationResult:
+    """What :func:`animate_motion` wrote."""
+
+    path: str
+    format: str
+    n_frames: int
+    fps: int
+    period: float
+    max_residual: float
+    seconds: float
+    writer: str
+
+    def to_dict(self) -> dict:
+        return dict(self.__dict__)
+
+
+def animate_motion(motion: Motion, out: str | Path, layers: tuple[str, ...] = ("links",),
+                   hinge_length: float | None = None, fps: int = 20, dpi: int = 80,
+                   size: float = 4.0, elev: float = 30.0, azim: float = -60.0,
+                   placement: str = "fit", title: str | None = None,
+                   align: bool = True) -> AnimationResult:
+    """Write the frames of ``motion`` as an animated GIF (``.gif``) or MP4 (``.mp4``).
+
+    Parameters
+    ----------
+    motion : Motion
+        From :func:`~kaleidospace.viz.motion.turning_motion`.
+    out : path
+        Output file; the suffix chooses the format.
+    layers : tuple of {'links', 'strip', 'curve', 'hinges'}
+    placement : {'fit', 'physical'}
+        See :meth:`Motion.poses`.
+    align : bool
+        Rotate all frames by one rotation to the principal axes of the marked points.
+
+    Raises
+    ------
+    InvalidInputError
+        Unknown suffix, or ``.mp4`` without ffmpeg.
+    """
+    out = Path(out)
+    fmt = out.suffix.lower().lstrip(".")
+    if fmt not in ("gif", "mp4"):
+        raise InvalidInputError(f"animation output must end in .gif or .mp4, got {out.name!r}")
+    if fmt == "mp4" and not ffmpeg_available():
+        raise InvalidInputError("MP4 output needs ffmpeg on the PATH; write a .gif instead")
+    bad = [x for x in layers if x not in LAYERS]
+    if bad:
+        raise InvalidInputError(f"unknown layers {bad}; choose from {LAYERS}")
+    t0 = time.perf_counter()
+    links = motion.linkages(hinge_length, mode=placement)
+    if align:
+        rot = principal_rotation(np.concatenate([L.gamma[:-1] for L in links]))
+        centre = np.mean([L.centre for L in links], axis=0)
+        links = [rotate_linkage(L, rot, centre) for L in links]
+    allpts = np.concatenate([L.tetrahedra.reshape(-1, 3) for L in links])
+    fig = plt.figure(figsize=(size, size))
+    ax = fig.add_subplot(projection="3d")
+    label = title or (f"N = {links[0].n}, {motion.frames[0].orientation}, "
+                      f"c = {motion.c:.6f}, {motion.flow}")
+
+    def draw(k: int):
+        ax.cla()
+        ax.view_init(elev=elev, azim=azim)
+        link = links[k]
+        if "links" in layers:
+            draw_linkage(ax, link)
+        if "strip" in layers:
+            draw_strip(ax, link)
+        if "curve" in layers:
+            draw_centre_curve(ax, link)
+        if "hinges" in layers:
+            draw_hinges(ax, link)
+        set_equal_limits(ax, allpts)
+        ax.set_title(f"{label}\nt = {motion.times[k]:.3f}", fontsize=8)
+        return []
+
+    anim = animation.FuncAnimation(fig, draw, frames=len(links), blit=False)
+    if fmt == "gif":
+        writer = animation.PillowWriter(fps=fps)
+    else:
+        writer = animation.FFMpegWriter(fps=fps)
+    anim.save(str(out), writer=writer, dpi=dpi)
+    plt.close(fig)
+    return AnimationResult(str(out), fmt, len(links), int(fps), motion.period,
+                           motion.max_residual, time.perf_counter() - t0,
+                           type(writer).__name__)
