@@ -65,16 +65,18 @@ def images_command(n_range: str, starts: int, probes: int, seed: int, as_json: b
     """Images pi_c(M_N^+) and pi_c(M_N^-) as intervals, compared with the paper."""
     from ..homotopy.images import image_interval
 
+    from tqdm import tqdm
+
     rows = []
     t0 = time.perf_counter()
-    for n in parse_n_range(n_range, minimum=6):
-        for o in ("oriented", "anti"):
-            rows.append(image_interval(n, o, starts=starts, seed=seed, probes=probes))
+    tasks = [(n, o) for n in parse_n_range(n_range, minimum=6) for o in ("oriented", "anti")]
+    for n, o in tqdm(tasks, desc="images", unit="interval", leave=False):
+        rows.append(image_interval(n, o, starts=starts, seed=seed, probes=probes))
     if as_json:
         emit({"intervals": rows, "seconds": time.perf_counter() - t0}, True)
         return
     out = io.StringIO()
-    w = csv.writer(out)
+    w = csv.writer(out, lineterminator="\n")
     w.writerow(["n", "orientation", "low", "low_kind", "high", "high_kind", "paper_low",
                 "paper_high", "matches_paper", "gaps_found"])
     for r in rows:
