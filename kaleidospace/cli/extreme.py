@@ -63,9 +63,9 @@ def extreme_command(n: int, orientation: str, digits: int | None, starts: int, s
 def images_command(n_range: str, starts: int, probes: int, seed: int, as_json: bool,
                    as_csv: bool) -> None:
     """Images pi_c(M_N^+) and pi_c(M_N^-) as intervals, compared with the paper."""
-    from ..homotopy.images import image_interval
-
     from tqdm import tqdm
+
+    from ..homotopy.images import image_interval
 
     rows = []
     t0 = time.perf_counter()
