@@ -1,6 +1,31 @@
 """How to move on the space: correctors, trackers, curve tracing, sampling, witness sets,
-local dimension and the boundary of pi_c."""
+local dimension and the boundary of pi_c (extreme values, images).
 
+One concept per module (after HomotopyContinuation.jl): :mod:`.newton` (correctors),
+:mod:`.linalg` (O(N) structured solves), :mod:`.systems`, :mod:`.homotopies`,
+:mod:`.predictors`, :mod:`.tracker`, :mod:`.tracing`, :mod:`.monodromy`, :mod:`.witness`,
+:mod:`.sampling`, :mod:`.dimension`, :mod:`.kkt`, :mod:`.extreme`, :mod:`.images`.
+"""
+
+from .dimension import (
+                        complex_local_dimension,
+                        local_dimensions,
+                        real_local_dimension,
+                        zariski_dimension,
+)
+from .extreme import ExtremeResult, extreme_configuration, extreme_value, refine_extreme
+from .images import image_interval, limit_of_n_arccos
 from .newton import NewtonCode, NewtonOptions, NewtonResult, newton
+from .sampling import degeneracy, fibre_random_walk, sample_fibre
+from .tracing import TraceResult, trace_curve
+from .tracker import PathResult, ReturnCode, TrackerOptions, solve_total_degree, track
+from .witness import WitnessSet, witness_set
 
-__all__ = ["NewtonCode", "NewtonOptions", "NewtonResult", "newton"]
+__all__ = [
+    "NewtonCode", "NewtonOptions", "NewtonResult", "newton", "ExtremeResult",
+    "extreme_configuration", "extreme_value", "refine_extreme", "image_interval",
+    "limit_of_n_arccos", "sample_fibre", "fibre_random_walk", "degeneracy", "local_dimensions",
+    "zariski_dimension", "complex_local_dimension", "real_local_dimension", "trace_curve",
+    "TraceResult", "track", "solve_total_degree", "PathResult", "ReturnCode", "TrackerOptions",
+    "witness_set", "WitnessSet",
+]

@@ -1,0 +1,86 @@
+"""``kaleidospace topology`` and ``kaleidospace circle``: invariants and the circle test of the
+extreme Kaleidocycle (sec:topology, sec:final conjecture 1)."""
+
+from __future__ import annotations
+
+import click
+
+from ..errors import InvalidInputError
+from ..moduli.validation import check_n
+from .common import JSON, ORIENTATION, SEED, emit
+
+
+def _n(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise InvalidInputError(f"N must be an integer >= 6, got {text!r}") from None
+    n = check_n(value, 6)
+    return n
+
+
+@click.command("topology")
+@click.argument("n", type=str)
+@ORIENTATION
+@SEED
+@JSON
+def topology_command(n: str, orientation: str, seed: int, as_json: bool) -> None:
+    """Twisting number (two routes), writhe and twist of the extreme N-Kaleidocycle."""
+    from ..analysis.topology import gauss_bonnet, twisting_number
+    from ..homotopy.extreme import extreme_configuration
+
+    n_int = _n(n)
+    ext = extreme_configuration(n_int, orientation, seed=seed)
+    tt = twisting_number(ext.configuration)
+    gb = gauss_bonnet(ext.configuration)
+    out = {"n": n_int, "orientation": orientation, "c_star": ext.c_star,
+           "residual": ext.residual, "seed": seed, **tt.to_dict(),
+           "gauss_bonnet_area": gb.area, "gauss_bonnet_defect": gb.defect}
+    text = (f"N = {n_int} ({orientation}), c = {ext.c_star:.15g}, residual {ext.residual:.1e}\n"
+            f"twisting number Tt = {tt.twisting_number}  (linking: "
+            f"{tt.twisting_number_linking:.12g}, Calugareanu-White 2(Tw+Wr): "
+            f"{tt.twisting_number_calugareanu:.12g})\n"
+            f"writhe Wr = {tt.writhe:.12g}, twist Tw = {tt.twist:.12g}\n"
+            f"Gauss-Bonnet: A = {gb.area:.12g}, |Wr - A/2pi| mod 1/2 = {gb.defect:.1e}\n"
+            f"convention: {tt.convention} ({tt.convention_note})")
+    emit(out, as_json, text)
+
+
+@click.command("circle")
+@click.argument("n", type=str)
+@ORIENTATION
+@click.option("--starts", type=int, default=4, show_default=True,
+              help="Independent seeded extreme points to put on the traced loop.")
+@click.option("--tol", type=float, default=1e-6, show_default=True,
+              help="Distance mod O(3) below which a point lies on the loop.")
+@SEED
+@JSON
+def circle_command(n: str, orientation: str, starts: int, tol: float, seed: int,
+                   as_json: bool) -> None:
+    """Circle test of conjecture 1 on the extreme fibre of the N-Kaleidocycle."""
+    from ..analysis.circle import circle_test
+
+    n_int = _n(n)
+    if starts < 1:
+        raise InvalidInputError(f"--starts must be >= 1, got {starts}")
+    if not tol > 0:
+        raise InvalidInputError(f"--tol must be positive, got {tol}")
+    if orientation == "oriented" and n_int % 2 == 0:
+        raise InvalidInputError(f"N = {n_int} is even: the oriented extreme fibre is defined "
+                                "for odd N only (use --orientation anti)")
+    r = circle_test(n_int, orientation, starts=starts, seed=seed, tol=tol)
+    lp = r.loop
+    text = (f"N = {n_int} ({orientation}), c = {r.c_star:.15g}: "
+            f"{'PASS' if r.passed else 'FAIL'}\n"
+            f"loop: length {r.loop_length:.10g} +- {lp.loop_length_error:.1e} (mod O(3)), "
+            f"closure error "
+            f"{r.closure_error:.1e}, {lp.points} points, code {lp.code}\n"
+            f"points on loop: {r.points_on_loop} of {r.points_found} found ({r.starts} starts, "
+            f"tol {tol:g})\n"
+            f"fibre Jacobian rank {lp.fibre_rank} (sigma kept >= {lp.fibre_sv_kept_min:.2e}, "
+            f"dropped <= {lp.fibre_sv_dropped_max:.1e}); Zariski dim {lp.zariski_dimension}; "
+            f"Hessian kernel {lp.hessian_kernel} (real dim)")
+    emit(r, as_json, text)
+
+
+COMMANDS = (topology_command, circle_command)
