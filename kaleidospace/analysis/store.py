@@ -1,0 +1,283 @@
+"""An embedded SQLite results store that makes long sweeps resumable.
+
+Every finished sweep item is written, and committed, the moment its result reaches the parent
+process, so a sweep killed at any point (even by SIGKILL) loses no finished item; rerunning the
+same sweep against the same store computes only the items that are missing.
+
+An item is identified by the key
+
+    (task kind, N, orientation, c, parameters as canonical JSON, master seed,
+     kaleidospace.__version__)
+
+so results of another package version or another seed are never mixed in. Results are stored as
+JSON text. Only the parent process writes (workers return their results to it), and the file
+runs in WAL mode with a busy timeout, so two parents may share a store safely.
+
+A file that is not SQLite, or an SQLite database without this store's metadata table, is
+rejected with :class:`StoreError` rather than modified.
+
+Examples
+--------
+>>> import tempfile, os
+>>> path = os.path.join(tempfile.mkdtemp(), "results.sqlite")
+>>> with ResultStore(path) as store:
+...     key = ItemKey("diagnostic.square", 7, "anti", 0.5, {"x": 3}, seed=0)
+...     store.put(key, {"value": 9})
+...     store.get(key)
+{'value': 9}
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import socket
+import sqlite3
+import time
+from collections.abc import Iterable, Iterator, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .. import __version__
+from ..errors import KaleidospaceError
+
+__all__ = ["ItemKey", "ResultStore", "StoreError", "canonical_json", "SCHEMA_NAME",
+           "SCHEMA_VERSION"]
+
+#: value of the ``schema`` entry of the metadata table that marks a kaleidospace store
+SCHEMA_NAME = "kaleidospace-results"
+SCHEMA_VERSION = 1
+
+
+class StoreError(KaleidospaceError):
+    """The results store file cannot be used (not SQLite, foreign schema, newer schema)."""
+
+
+def _jsonable(obj: Any) -> Any:
+    """numpy values, tuples and dataclasses with ``to_dict`` -> plain JSON types.
+
+    Non-finite floats become the strings 'nan', 'inf', '-inf' so that the JSON is strict.
+    """
+    if hasattr(obj, "to_dict") and not isinstance(obj, type):
+        return _jsonable(obj.to_dict())
+    if isinstance(obj, Mapping):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if hasattr(obj, "tolist") and hasattr(obj, "dtype"):     # numpy arrays and scalars
+        return _jsonable(obj.tolist())
+    if isinstance(obj, bool) or obj is None or isinstance(obj, (int, str)):
+        return obj
+    if isinstance(obj, float):
+        if math.isfinite(obj):
+            return obj
+        return "nan" if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
+    if isinstance(obj, complex):
+        return {"re": _jsonable(obj.real), "im": _jsonable(obj.imag)}
+    raise TypeError(f"cannot store a value of type {type(obj).__name__} as JSON")
+
+
+def canonical_json(obj: Any) -> str:
+    """Canonical JSON text: sorted keys, no whitespace, strict (no NaN), numpy converted.
+
+    Two equal parameter sets always give the same text, so it can be part of a key.
+
+    >>> canonical_json({"b": 1, "a": [1.5, None]})
+    '{"a":[1.5,null],"b":1}'
+    """
+    return json.dumps(_jsonable(obj), sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
+@dataclass(frozen=True)
+class ItemKey:
+    """Identity of one sweep item in the store.
+
+    ``c`` and ``n``/``orientation`` may be None for task kinds that do not have them.
+    ``params`` is any JSON-able mapping; it is compared through :func:`canonical_json`.
+    """
+
+    kind: str
+    n: int | None
+    orientation: str | None
+    c: float | None
+    params: Mapping[str, Any] = field(default_factory=dict)
+    seed: int = 0
+    version: str = __version__
+
+    @property
+    def params_json(self) -> str:
+        return canonical_json(self.params)
+
+    @property
+    def text(self) -> str:
+        """The whole key as canonical JSON (the primary key in the table)."""
+        return canonical_json({"kind": self.kind, "n": self.n, "orientation": self.orientation,
+                               "c": None if self.c is None else float(self.c),
+                               "params": self.params, "seed": int(self.seed),
+                               "version": self.version})
+
+    def to_dict(self) -> dict:
+        return {"kind": self.kind, "n": self.n, "orientation": self.orientation,
+                "c": None if self.c is None else float(self.c), "params": dict(self.params),
+                "seed": int(self.seed), "version": self.version}
+
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS kaleidospace_meta (
+    key   TEXT PRIMARY KEY,
+    value TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS results (
+    item_key    TEXT PRIMARY KEY,
+    kind        TEXT NOT NULL,
+    n           INTEGER,
+    orientation TEXT,
+    c           REAL,
+    params      TEXT NOT NULL,
+    seed        INTEGER NOT NULL,
+    version     TEXT NOT NULL,
+    item_seed   INTEGER,
+    result      TEXT NOT NULL,
+    elapsed     REAL,
+    host        TEXT,
+    created     REAL NOT NULL
+);
+CREATE INDEX IF NOT EXISTS results_kind_n ON results (kind, n, orientation);
+"""
+
+
+class ResultStore:
+    """Resumable store of sweep results in one SQLite file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The database file; created (with its parent folder) if absent. An existing file must be
+        a kaleidospace store (or an empty file).
+    timeout : float
+        Seconds to wait for a lock held by another process (default 30).
+
+    Raises
+    ------
+    StoreError
+        The file is not an SQLite database, is a foreign SQLite database (no
+        ``kaleidospace_meta`` table with schema ``kaleidospace-results``), or has a newer schema.
+    """
+
+    def __init__(self, path: str | os.PathLike, timeout: float = 30.0):
+        self.path = Path(path)
+        if self.path.exists() and self.path.is_dir():
+            raise StoreError(f"results store {str(self.path)!r} is a directory, not a file")
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            self._con = sqlite3.connect(str(self.path), timeout=timeout)
+        except sqlite3.Error as exc:
+            raise StoreError(f"cannot open results store {str(self.path)!r}: {exc}") from None
+        try:
+            self._open()
+        except sqlite3.DatabaseError as exc:
+            self._con.close()
+            raise StoreError(f"{str(self.path)!r} is not a kaleidospace results store "
+                             f"(not an SQLite database: {exc})") from None
+        except StoreError:
+            self._con.close()
+            raise
+
+    def _open(self) -> None:
+        con = self._con
+        tables = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+        if not tables:
+            # a new or empty database (no tables at all): initialise it as a store
+            con.execute("PRAGMA journal_mode=WAL")
+            con.executescript(_SCHEMA)
+            with con:
+                con.executemany("INSERT INTO kaleidospace_meta VALUES (?, ?)",
+                                [("schema", SCHEMA_NAME), ("schema_version", str(SCHEMA_VERSION)),
+                                 ("created_by", f"kaleidospace {__version__}"),
+                                 ("created", repr(time.time()))])
+        elif "kaleidospace_meta" not in tables:
+            raise StoreError(f"{str(self.path)!r} is an SQLite database of another application "
+                             f"(tables: {', '.join(sorted(tables))}); not a kaleidospace store")
+        meta = dict(con.execute("SELECT key, value FROM kaleidospace_meta"))
+        if meta.get("schema") != SCHEMA_NAME:
+            raise StoreError(f"{str(self.path)!r} has a metadata table but schema "
+                             f"{meta.get('schema')!r}, not {SCHEMA_NAME!r}")
+        try:
+            version = int(meta.get("schema_version", "-1"))
+        except ValueError:
+            version = -1
+        if version != SCHEMA_VERSION:
+            raise StoreError(f"{str(self.path)!r} has store schema version "
+                             f"{meta.get('schema_version')!r}; this kaleidospace reads "
+                             f"version {SCHEMA_VERSION}")
+        if "results" not in tables and tables:
+            raise StoreError(f"{str(self.path)!r} lacks the results table")
+        con.execute("PRAGMA journal_mode=WAL")
+        # synchronous=FULL: a committed item survives even an OS crash, not only SIGKILL
+        con.execute("PRAGMA synchronous=FULL")
+        self.meta = meta
+
+    # ----------------------------------------------------------------- access
+    def put(self, key: ItemKey, result: Any, *, item_seed: int | None = None,
+            elapsed: float | None = None) -> None:
+        """Write one result and commit at once (replaces an earlier one with the same key)."""
+        text = canonical_json(result)
+        with self._con:
+            self._con.execute(
+                "INSERT OR REPLACE INTO results VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)",
+                (key.text, key.kind, key.n, key.orientation,
+                 None if key.c is None else float(key.c), key.params_json, int(key.seed),
+                 key.version, item_seed, text, elapsed, socket.gethostname(), time.time()))
+
+    def get(self, key: ItemKey) -> Any | None:
+        """The stored result (decoded JSON) or None."""
+        row = self._con.execute("SELECT result FROM results WHERE item_key = ?",
+                                (key.text,)).fetchone()
+        return None if row is None else json.loads(row[0])
+
+    def get_many(self, keys: Iterable[ItemKey]) -> dict[str, Any]:
+        """{key.text: result} for the keys present (one query per 500 keys)."""
+        texts = [k.text for k in keys]
+        out: dict[str, Any] = {}
+        for i in range(0, len(texts), 500):
+            chunk = texts[i:i + 500]
+            marks = ",".join("?" * len(chunk))
+            for k, r in self._con.execute(
+                    f"SELECT item_key, result FROM results WHERE item_key IN ({marks})", chunk):
+                out[k] = json.loads(r)
+        return out
+
+    def __contains__(self, key: ItemKey) -> bool:
+        return self._con.execute("SELECT 1 FROM results WHERE item_key = ?",
+                                 (key.text,)).fetchone() is not None
+
+    def __len__(self) -> int:
+        return int(self._con.execute("SELECT COUNT(*) FROM results").fetchone()[0])
+
+    def rows(self, kind: str | None = None) -> Iterator[dict]:
+        """All stored items (optionally of one kind) as dicts with key fields and result."""
+        sql = ("SELECT kind, n, orientation, c, params, seed, version, item_seed, result, "
+               "elapsed, host, created FROM results")
+        args: tuple = ()
+        if kind is not None:
+            sql += " WHERE kind = ?"
+            args = (kind,)
+        for row in self._con.execute(sql + " ORDER BY kind, n, orientation, c", args):
+            (k, n, o, c, p, s, v, item_seed, r, el, host, created) = row
+            yield {"kind": k, "n": n, "orientation": o, "c": c, "params": json.loads(p),
+                   "seed": s, "version": v, "item_seed": item_seed, "result": json.loads(r),
+                   "elapsed": el, "host": host, "created": created}
+
+    def close(self) -> None:
+        self._con.close()
+
+    def __enter__(self) -> ResultStore:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        return f"ResultStore({str(self.path)!r})"

@@ -1,0 +1,421 @@
+"""Sweeps: a list of task items -> their results, on a local process pool or a Dask cluster.
+
+One abstraction serves the fibre-dimension tables and the conjecture verification. A sweep is a
+list of :class:`SweepItem` (a task *kind* and its parameters N, orientation, c, params); every
+kind names a plain function ``f(item, seed) -> JSON-able result`` by its import path, so that a
+worker process (a local one or a Dask worker on another machine) finds it by importing it.
+
+Backends, all giving identical results:
+
+* ``workers=1``: inline in the calling process (debugging, tests);
+* default: a local :class:`concurrent.futures.ProcessPoolExecutor` with at most 2 workers
+  (``spawn`` start method; BLAS/OpenMP pools limited to one thread per worker, so that the
+  workers do not oversubscribe the cores);
+* ``scheduler="tcp://host:8786"``: the same items submitted to an existing Dask distributed
+  cluster (``dask.distributed.Client(address)``); its workers need kaleidospace installed.
+
+Determinism: item ``i`` runs with the seed ``item_seed(seed, item)``, derived with
+:class:`numpy.random.SeedSequence` from the master seed and a SHA-256 digest of the item's
+canonical key (never Python's salted ``hash()``), so a result does not depend on the backend,
+the number of workers, the order of completion or on whether it came from the store.
+Results pass through canonical JSON in every backend, so a fresh result and a stored one are
+equal values.
+
+With a :class:`~kaleidospace.analysis.store.ResultStore`, items already stored are not
+recomputed and each finished item is committed as soon as it arrives (resume after a kill).
+
+Examples
+--------
+>>> items = [SweepItem("diagnostic.sleep_square", params={"x": x}) for x in range(3)]
+>>> res = run_sweep(items, seed=1, workers=1, progress=False)
+>>> [r["square"] for r in res.results]
+[0, 1, 4]
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import json
+import os
+import socket
+import sys
+import time
+import traceback
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import InvalidInputError
+from .store import ItemKey, ResultStore, canonical_json
+
+__all__ = ["SweepItem", "SweepResult", "run_sweep", "register_task", "task_target",
+           "item_seed", "registered_kinds", "DEFAULT_WORKERS", "THREAD_ENV"]
+
+#: environment variables set to "1" in every worker before numpy is imported there
+THREAD_ENV = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
+              "NUMEXPR_NUM_THREADS", "VECLIB_MAXIMUM_THREADS")
+#: default size of the local pool (the reference machine has 2 cores)
+DEFAULT_WORKERS = max(1, min(2, os.cpu_count() or 1))
+
+# the built-in kinds, by import path (resolved lazily, also inside workers)
+_REGISTRY: dict[str, str] = {
+    "diagnostic.sleep_square": "kaleidospace.analysis.sweep:diagnostic_sleep_square",
+    "table.fibre": "kaleidospace.analysis.tables:fibre_task",
+    "extreme.value": "kaleidospace.analysis.tables:extreme_task",
+    "verify.item": "kaleidospace.analysis.verify:verify_task",
+}
+
+
+@dataclass(frozen=True)
+class SweepItem:
+    """One task of a sweep: its kind and parameters (all JSON-able).
+
+    ``n``, ``orientation`` and ``c`` are separate fields because the store indexes them;
+    everything else goes into ``params``.
+    """
+
+    kind: str
+    n: int | None = None
+    orientation: str | None = None
+    c: float | None = None
+    params: Mapping[str, Any] = field(default_factory=dict)
+
+    def identity(self) -> str:
+        """Canonical JSON of (kind, n, orientation, c, params): the seed-derivation input."""
+        return canonical_json({"kind": self.kind, "n": self.n, "orientation": self.orientation,
+                               "c": None if self.c is None else float(self.c),
+                               "params": self.params})
+
+    def store_key(self, seed: int) -> ItemKey:
+        return ItemKey(self.kind, self.n, self.orientation,
+                       None if self.c is None else float(self.c), dict(self.params), int(seed))
+
+    def to_dict(self) -> dict:
+        return {"kind": self.kind, "n": self.n, "orientation": self.orientation,
+                "c": None if self.c is None else float(self.c), "params": dict(self.params)}
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> SweepItem:
+        return cls(data["kind"], data.get("n"), data.get("orientation"), data.get("c"),
+                   dict(data.get("params", {})))
+
+
+def register_task(kind: str, target: str | Callable[[SweepItem, int], Any]) -> None:
+    """Register the function computing items of ``kind``.
+
+    ``target`` is ``"package.module:function"`` or a module-level function (its import path is
+    recorded). The function is called as ``f(item, seed)`` with the item's derived seed and
+    must return JSON-able data (numpy values and objects with ``to_dict`` are converted).
+    """
+    if callable(target):
+        target = f"{target.__module__}:{target.__qualname__}"
+    if not isinstance(target, str) or ":" not in target:
+        raise InvalidInputError(f"task target must be 'module:function', got {target!r}")
+    _REGISTRY[str(kind)] = target
+
+
+def registered_kinds() -> dict[str, str]:
+    """{kind: 'module:function'} of every registered task kind."""
+    return dict(_REGISTRY)
+
+
+def task_target(kind: str) -> str:
+    """The import path of the function of ``kind``; raises InvalidInputError if unknown."""
+    try:
+        return _REGISTRY[kind]
+    except KeyError:
+        raise InvalidInputError(f"unknown sweep task kind {kind!r}; known: "
+                                f"{', '.join(sorted(_REGISTRY))}") from None
+
+
+def item_seed(seed: int, item: SweepItem) -> int:
+    """The seed of one item: SeedSequence(seed, spawn_key=SHA-256 words of its identity).
+
+    >>> a = SweepItem("diagnostic.sleep_square", params={"x": 1})
+    >>> item_seed(0, a) == item_seed(0, SweepItem("diagnostic.sleep_square", params={"x": 1}))
+    True
+    >>> item_seed(0, a) != item_seed(1, a)
+    True
+    """
+    digest = hashlib.sha256(item.identity().encode()).digest()
+    words = tuple(int.from_bytes(digest[i:i + 4], "little") for i in range(0, 16, 4))
+    state = np.random.SeedSequence(int(seed), spawn_key=words).generate_state(2, np.uint32)
+    return int((int(state[0]) << 31) ^ int(state[1]))
+
+
+def _resolve(target: str) -> Callable[[SweepItem, int], Any]:
+    module, _, name = target.partition(":")
+    obj: Any = importlib.import_module(module)
+    for part in name.split("."):
+        obj = getattr(obj, part)
+    return obj
+
+
+_THREADS_LIMITED = False
+
+
+def limit_threads() -> None:
+    """Limit BLAS/OpenMP to one thread in this process (env vars; threadpoolctl if present)."""
+    global _THREADS_LIMITED
+    for var in THREAD_ENV:
+        os.environ[var] = "1"
+    if _THREADS_LIMITED:
+        return
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:
+        pass
+    else:
+        threadpool_limits(1)
+    _THREADS_LIMITED = True
+
+
+def execute_item(target: str, item: Mapping[str, Any], seed: int) -> dict:
+    """Run one item in the current process; never raises (errors are returned).
+
+    Returns ``{"result": <canonical JSON text> | None, "error": str | None, "elapsed": s,
+    "host": name}``.
+    """
+    start = time.perf_counter()
+    try:
+        fn = _resolve(target)
+        value = fn(SweepItem.from_dict(item), int(seed))
+        text, error = canonical_json(value), None
+    except Exception as exc:  # noqa: BLE001 -- reported to the parent, never swallowed
+        tb = traceback.format_exception(type(exc), exc, exc.__traceback__)
+        text, error = None, f"{type(exc).__name__}: {exc}\n{''.join(tb[-3:])}"
+    return {"result": text, "error": error, "elapsed": time.perf_counter() - start,
+            "host": socket.gethostname()}
+
+
+def _dask_execute(target: str, item: Mapping[str, Any], seed: int) -> dict:
+    limit_threads()
+    return execute_item(target, item, seed)
+
+
+@dataclass
+class SweepResult:
+    """Results of :func:`run_sweep`, in the order of the items.
+
+    ``results[i]`` is the decoded result of ``items[i]`` (None if it failed: see ``errors``).
+    ``computed`` / ``from_store`` count the items computed now / read from the store.
+    """
+
+    items: list[SweepItem]
+    results: list[Any]
+    seeds: list[int]
+    errors: dict[int, str]
+    computed: int
+    from_store: int
+    elapsed: float
+    backend: str
+    seed: int
+
+    @property
+    def success(self) -> bool:
+        return not self.errors
+
+    def pairs(self) -> list[tuple[SweepItem, Any]]:
+        return list(zip(self.items, self.results, strict=True))
+
+    def to_dict(self) -> dict:
+        return {"seed": self.seed, "backend": self.backend, "elapsed": self.elapsed,
+                "computed": self.computed, "from_store": self.from_store,
+                "errors": {str(k): v for k, v in self.errors.items()},
+                "items": [{**it.to_dict(), "item_seed": s, "result": r}
+                          for it, s, r in zip(self.items, self.seeds, self.results,
+                                              strict=True)]}
+
+
+def _progress(total: int, desc: str, enabled: bool):
+    from tqdm.auto import tqdm
+    return tqdm(total=total, desc=desc, file=sys.stderr, disable=not enabled or total == 0,
+                leave=False, dynamic_ncols=True)
+
+
+def run_sweep(items: Iterable[SweepItem], *, seed: int = 0, workers: int | None = None,
+              scheduler: str | Any | None = None, store: ResultStore | str | None = None,
+              progress: bool = True, desc: str = "sweep", recompute: bool = False
+              ) -> SweepResult:
+    """Compute every item (or read it from the store) and return the results in order.
+
+    Parameters
+    ----------
+    items : iterable of SweepItem
+        Duplicates (same identity) are computed once.
+    seed : int
+        Master seed; item seeds are derived from it and the item (see :func:`item_seed`).
+    workers : int or None
+        Local pool size (default :data:`DEFAULT_WORKERS`, at most 2); 1 runs inline.
+        Ignored when ``scheduler`` is given.
+    scheduler : str, dask.distributed.Client or None
+        Address of a Dask distributed scheduler (or a Client): run the items there.
+    store : ResultStore, path or None
+        Resumable store: stored items are reused, new ones committed one by one.
+    progress : bool
+        tqdm progress bar on stderr.
+    recompute : bool
+        Ignore stored results (they are overwritten).
+
+    Returns
+    -------
+    SweepResult
+    """
+    items = list(items)
+    for it in items:
+        if not isinstance(it, SweepItem):
+            raise InvalidInputError(f"sweep items must be SweepItem, got {type(it).__name__}")
+    targets = {it.kind: task_target(it.kind) for it in items}
+    seed = int(seed)
+    own_store = isinstance(store, (str, os.PathLike))
+    st: ResultStore | None = ResultStore(store) if own_store else store  # type: ignore[arg-type]
+    start = time.perf_counter()
+    try:
+        seeds = [item_seed(seed, it) for it in items]
+        keys = [it.store_key(seed) for it in items]
+        results: list[Any] = [None] * len(items)
+        found: dict[str, Any] = {}
+        if st is not None and not recompute:
+            found = st.get_many(keys)
+        # unique pending identities -> positions in items
+        pending: dict[str, list[int]] = {}
+        for i, k in enumerate(keys):
+            if k.text in found:
+                results[i] = found[k.text]
+            else:
+                pending.setdefault(k.text, []).append(i)
+        from_store = len(items) - sum(len(v) for v in pending.values())
+        errors: dict[int, str] = {}
+        jobs = [(positions[0], positions) for positions in pending.values()]
+
+        def accept(first: int, out: dict) -> None:
+            positions = pending[keys[first].text]
+            if out["error"] is not None:
+                for p in positions:
+                    errors[p] = out["error"]
+                return
+            if st is not None:
+                st.put(keys[first], json.loads(out["result"]), item_seed=seeds[first],
+                       elapsed=out["elapsed"])
+            value = json.loads(out["result"])
+            for p in positions:
+                results[p] = value
+
+        if scheduler is not None:
+            backend = _run_dask(scheduler, jobs, items, seeds, targets, accept, progress, desc)
+        else:
+            n_workers = DEFAULT_WORKERS if workers is None else int(workers)
+            if n_workers < 1:
+                raise InvalidInputError(f"workers must be >= 1, got {workers!r}")
+            n_workers = min(n_workers, max(len(jobs), 1))
+            if n_workers == 1:
+                backend = "inline"
+                with _progress(len(jobs), desc, progress) as bar:
+                    for first, _ in jobs:
+                        accept(first, execute_item(targets[items[first].kind],
+                                                   items[first].to_dict(), seeds[first]))
+                        bar.update(1)
+            else:
+                backend = f"processes:{n_workers}"
+                _run_pool(n_workers, jobs, items, seeds, targets, accept, progress, desc)
+        return SweepResult(items, results, seeds, errors, computed=len(jobs),
+                           from_store=from_store, elapsed=time.perf_counter() - start,
+                           backend=backend, seed=seed)
+    finally:
+        if own_store and st is not None:
+            st.close()
+
+
+def _run_pool(n_workers: int, jobs: Sequence[tuple[int, list[int]]], items: list[SweepItem],
+              seeds: list[int], targets: dict[str, str], accept: Callable, progress: bool,
+              desc: str) -> None:
+    import multiprocessing as mp
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+    saved = {v: os.environ.get(v) for v in THREAD_ENV}
+    for v in THREAD_ENV:          # inherited by the spawned workers before they import numpy
+        os.environ[v] = "1"
+    try:
+        ctx = mp.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=n_workers, mp_context=ctx,
+                                 initializer=limit_threads) as pool, \
+                _progress(len(jobs), desc, progress) as bar:
+            futures = {pool.submit(execute_item, targets[items[first].kind],
+                                   items[first].to_dict(), seeds[first]): first
+                       for first, _ in jobs}
+            try:
+                remaining = set(futures)
+                while remaining:
+                    done, remaining = wait(remaining, return_when=FIRST_COMPLETED)
+                    for fut in done:
+                        accept(futures[fut], fut.result())
+                        bar.update(1)
+            except BaseException:
+                for fut in futures:
+                    fut.cancel()
+                raise
+    finally:
+        for v, old in saved.items():
+            if old is None:
+                os.environ.pop(v, None)
+            else:
+                os.environ[v] = old
+
+
+def _run_dask(scheduler: Any, jobs: Sequence[tuple[int, list[int]]], items: list[SweepItem],
+              seeds: list[int], targets: dict[str, str], accept: Callable, progress: bool,
+              desc: str) -> str:
+    try:
+        from dask.distributed import Client, as_completed
+    except ImportError:  # pragma: no cover - dask[distributed] is a dependency
+        raise InvalidInputError("--scheduler needs dask[distributed] installed") from None
+    own = not isinstance(scheduler, Client)
+    if not jobs and own:
+        return f"dask:{scheduler} (nothing to compute)"
+    client = Client(scheduler, set_as_default=False) if own else scheduler
+    try:
+        futures: dict[str, int] = {}
+        submitted = []
+        for first, _ in jobs:
+            digest = hashlib.sha256(
+                f"{items[first].identity()}|{seeds[first]}".encode()).hexdigest()[:24]
+            fut = client.submit(_dask_execute, targets[items[first].kind],
+                                items[first].to_dict(), seeds[first],
+                                key=f"kaleidospace-{items[first].kind}-{digest}", pure=False)
+            futures[fut.key] = first
+            submitted.append(fut)
+        with _progress(len(jobs), desc, progress) as bar, client.as_current():
+            for fut in as_completed(submitted):
+                accept(futures[fut.key], fut.result())
+                bar.update(1)
+        return f"dask:{client.scheduler.address}"
+    finally:
+        if own:
+            client.close()
+
+
+# ---------------------------------------------------------------------------- diagnostic
+#: environment variable naming a file to which :func:`diagnostic_sleep_square` appends its key
+DIAGNOSTIC_LOG_ENV = "KALEIDOSPACE_DIAGNOSTIC_LOG"
+
+
+def diagnostic_sleep_square(item: SweepItem, seed: int) -> dict:
+    """Task kind ``diagnostic.sleep_square``: sleep ``params['sleep']`` s, return x^2.
+
+    A check of the sweep machinery (resume, backends, seeding): it also returns one uniform
+    draw from the item's generator, and appends ``x`` to the file named by
+    ``$KALEIDOSPACE_DIAGNOSTIC_LOG`` (if set) so that tests can count the calls.
+    """
+    x = int(item.params.get("x", 0))
+    time.sleep(float(item.params.get("sleep", 0.0)))
+    draw = float(np.random.default_rng(seed).random())
+    log = os.environ.get(DIAGNOSTIC_LOG_ENV)
+    if log:
+        with open(log, "a") as fh:
+            fh.write(f"{x}\n")
+            fh.flush()
+            os.fsync(fh.fileno())
+    return {"x": x, "square": x * x, "draw": draw, "seed": seed}

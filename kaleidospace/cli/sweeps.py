@@ -1,0 +1,129 @@
+"""``kaleidospace table`` and ``kaleidospace verify``: the sweeps, locally or on a Dask cluster.
+
+Both run through :func:`kaleidospace.analysis.sweep.run_sweep` with a resumable results store
+(default ``OUT/results.sqlite``): rerunning the same command after an interruption computes
+only the items that are missing.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import click
+
+from ..errors import InvalidInputError
+from .common import SEED, parse_n_range, to_jsonable
+
+_SCHEDULER = click.option("--scheduler", default=None, metavar="ADDRESS",
+                          help="Dask distributed scheduler address (e.g. tcp://host:8786); "
+                               "default: a local process pool.")
+_WORKERS = click.option("--workers", type=int, default=None, metavar="K",
+                        help="Local worker processes (default 2; 1 runs inline).")
+_STORE = click.option("--store", "store_path", default=None, metavar="FILE",
+                      help="Results store (SQLite); default OUT/results.sqlite.")
+_PROGRESS = click.option("--progress/--no-progress", default=True, show_default=True,
+                         help="Progress bars on stderr.")
+_JSON = click.option("--json", "as_json", is_flag=True, help="Print a JSON summary.")
+
+
+def _store(out: str, store_path: str | None) -> str:
+    return str(Path(store_path) if store_path else Path(out) / "results.sqlite")
+
+
+def _check_workers(workers: int | None) -> None:
+    if workers is not None and workers < 1:
+        raise InvalidInputError(f"--workers must be >= 1, got {workers}")
+
+
+@click.command("table")
+@click.option("--n", "n_range", default="6:12", show_default=True,
+              help="N range, e.g. 6:12 or 6:20:2.")
+@click.option("--c-grid", "c_grid", type=int, default=21, show_default=True,
+              help="Number of equally spaced c values in [-1, 1].")
+@click.option("--orientation", "-o", type=click.Choice(["both", "anti", "oriented"]),
+              default="both", show_default=True)
+@click.option("--starts", type=int, default=6, show_default=True,
+              help="Random starts per (N, orientation, c).")
+@click.option("--samples", type=int, default=2, show_default=True,
+              help="Points per fibre at which the dimensions are computed.")
+@click.option("--no-extremes", is_flag=True, help="Do not add the rows at +-c*_N.")
+@click.option("--out", required=True, type=click.Path(file_okay=False),
+              help="Output folder (table.csv, table.json, table.md, dimension.png).")
+@_SCHEDULER
+@_WORKERS
+@_STORE
+@SEED
+@_PROGRESS
+@_JSON
+def table_command(n_range: str, c_grid: int, orientation: str, starts: int, samples: int,
+                  no_extremes: bool, out: str, scheduler: str | None, workers: int | None,
+                  store_path: str | None, seed: int, progress: bool, as_json: bool) -> None:
+    """Fibre-dimension table: nonempty? and the three local dimensions, per (N, orientation, c)."""
+    from ..analysis.tables import fibre_dimension_table
+
+    _check_workers(workers)
+    ns = parse_n_range(n_range)
+    orients = ["anti", "oriented"] if orientation == "both" else [orientation]
+    table = fibre_dimension_table(ns, c_grid=c_grid, orientations=orients, seed=seed,
+                                  starts=starts, samples=samples,
+                                  include_extremes=not no_extremes, workers=workers,
+                                  scheduler=scheduler, store=_store(out, store_path),
+                                  progress=progress)
+    paths = table.write(out)
+    summary = {"rows": len(table.rows), "nonempty": sum(bool(r["nonempty"]) for r in table.rows),
+               "backend": table.backend, "elapsed": round(table.elapsed, 2), "seed": seed,
+               "notes": table.notes, "files": paths, "store": _store(out, store_path)}
+    if as_json:
+        click.echo(json.dumps(to_jsonable(summary), indent=2))
+        return
+    click.echo(f"{summary['rows']} rows ({summary['nonempty']} with real points) in "
+               f"{summary['elapsed']} s on {summary['backend']}; seed {seed}")
+    for note in table.notes:
+        click.echo(f"note: {note}")
+    for kind, path in paths.items():
+        click.echo(f"{kind}: {path}")
+
+
+@click.command("verify")
+@click.option("--n", "n_range", default="6:20", show_default=True,
+              help="N range (>= 6), e.g. 6:50.")
+@click.option("--out", required=True, type=click.Path(file_okay=False),
+              help="Output folder (report.md, report.json, figures).")
+@click.option("--quick", is_flag=True,
+              help="Skip circle tracing and flows (those claims read 'not computed').")
+@click.option("--small-n-starts", type=int, default=40, show_default=True,
+              help="Random starts per (N, orientation) for the N <= 5 check.")
+@_SCHEDULER
+@_WORKERS
+@_STORE
+@SEED
+@_PROGRESS
+@_JSON
+def verify_command(n_range: str, out: str, quick: bool, small_n_starts: int,
+                   scheduler: str | None, workers: int | None, store_path: str | None, seed: int,
+                   progress: bool, as_json: bool) -> None:
+    """Check every numerical claim of sec:final (and its Conjecture) for a range of N."""
+    from ..analysis.verify import verify
+
+    _check_workers(workers)
+    ns = parse_n_range(n_range, minimum=6)
+    rep = verify(ns, seed=seed, workers=workers, scheduler=scheduler,
+                 store=_store(out, store_path), progress=progress, quick=quick,
+                 small_n_starts=small_n_starts)
+    paths = rep.write(out)
+    if as_json:
+        click.echo(json.dumps(to_jsonable({"summary": rep.summary(), "files": paths,
+                                           "elapsed": rep.elapsed, "backend": rep.backend,
+                                           "seed": seed}), indent=2))
+        return
+    click.echo(f"verified N = {ns[0]}..{ns[-1]} in {rep.elapsed:.1f} s on {rep.backend}; "
+               f"seed {seed}")
+    for claim, cnt in rep.summary().items():
+        parts = ", ".join(f"{k}: {v}" for k, v in cnt.items() if v)
+        click.echo(f"  {claim}: {parts}")
+    for kind, path in paths.items():
+        click.echo(f"{kind}: {path}")
+
+
+COMMANDS = (table_command, verify_command)

@@ -1,0 +1,72 @@
+"""The sweep abstraction: deterministic per-item seeds, backends agree (inline, processes, Dask)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from kaleidospace.analysis.store import ResultStore
+from kaleidospace.analysis.sweep import SweepItem, item_seed, run_sweep
+from kaleidospace.errors import InvalidInputError
+
+
+def _items(k=6):
+    return [SweepItem("diagnostic.sleep_square", params={"x": x}) for x in range(k)]
+
+
+def test_results_independent_of_backend_and_order():
+    inline = run_sweep(_items(), seed=11, workers=1, progress=False)
+    pool = run_sweep(_items(), seed=11, workers=2, progress=False)
+    rev = run_sweep(_items()[::-1], seed=11, workers=1, progress=False)
+    assert pool.backend == "processes:2" and inline.backend == "inline"
+    assert inline.results == pool.results == rev.results[::-1]
+    assert [r["square"] for r in inline.results] == [x * x for x in range(6)]
+    # distinct items get distinct seeds; another master seed changes every draw
+    assert len({r["seed"] for r in inline.results}) == 6
+    other = run_sweep(_items(), seed=12, workers=1, progress=False)
+    assert all(a["draw"] != b["draw"] for a, b in zip(inline.results, other.results,
+                                                        strict=True))
+
+
+def test_item_seed_does_not_depend_on_python_hash_salt():
+    code = ("from kaleidospace.analysis.sweep import SweepItem, item_seed;"
+            "print(item_seed(3, SweepItem('table.fibre', 7, 'anti', 0.25, {'starts': 4})))")
+    outs = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                           env={"PYTHONHASHSEED": h, "PATH": ""}, check=True).stdout.strip()
+            for h in ("1", "2")}
+    assert outs == {str(item_seed(3, SweepItem("table.fibre", 7, "anti", 0.25,
+                                               {"starts": 4})))}
+
+
+def test_duplicates_errors_and_unknown_kinds(tmp_path):
+    items = _items(2) + _items(1) + [SweepItem("diagnostic.sleep_square",
+                                               params={"x": "not a number"})]
+    res = run_sweep(items, seed=0, workers=1, progress=False, store=tmp_path / "s.sqlite")
+    assert res.computed == 3 and res.results[0] == res.results[2]
+    assert set(res.errors) == {3} and "ValueError" in res.errors[3] and res.results[3] is None
+    with ResultStore(tmp_path / "s.sqlite") as st:
+        assert len(st) == 2                         # a failed item is not stored ...
+    again = run_sweep(items, seed=0, workers=1, progress=False, store=tmp_path / "s.sqlite")
+    assert again.from_store == 3 and again.computed == 1   # ... so a rerun retries it
+    with pytest.raises(InvalidInputError, match="unknown sweep task kind"):
+        run_sweep([SweepItem("no.such.kind")], workers=1, progress=False)
+
+
+def test_dask_cluster_equals_local_run_on_fibre_samples():
+    distributed = pytest.importorskip("dask.distributed")
+    items = [SweepItem("table.fibre", 7, o, c, {"starts": 3, "samples": 1})
+             for o, c in (("anti", -0.5), ("anti", 0.0), ("oriented", 0.5))]
+    local = run_sweep(items, seed=4, workers=1, progress=False)
+    with distributed.LocalCluster(n_workers=1, processes=True, threads_per_worker=1,
+                                  dashboard_address=None) as cluster:
+        remote = run_sweep(items, seed=4, scheduler=cluster.scheduler_address,
+                           progress=False)
+    assert remote.backend.startswith("dask:")
+    assert remote.results == local.results
+    # and the task is real: N = 7 fibres carry points of residual <= 1e-11, dimension N-6 = 1
+    for r in local.results:
+        assert r["evidence"]["nonempty"] and r["evidence"]["best_residual"] <= 1e-11
+        dims = r["samples"][0]["dimensions"]
+        assert dims["zariski"]["value"] == dims["complex"]["value"] == dims["real"]["value"] == 1

@@ -1,0 +1,63 @@
+"""Fibre-dimension tables: generic dimension N-6, the extreme fibre, degenerate strata, output."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+
+from kaleidospace.analysis.sweep import SweepItem
+from kaleidospace.analysis.tables import (
+    DIMENSION_KINDS,
+    _summarise,
+    fibre_dimension_table,
+    fibre_task,
+)
+
+
+def test_table_generic_dimension_and_extreme_rows(tmp_path):
+    n = 7
+    table = fibre_dimension_table([n], c_grid=[-0.5, 0.0], orientations=["anti"], seed=2,
+                                  starts=3, samples=1, workers=1, progress=False)
+    grid = [r for r in table.rows if r["label"] == "grid"]
+    assert len(grid) == 2
+    for r in grid:                              # generic fibre: all three kinds read N - 6
+        assert r["nonempty"] and r["best_residual"] <= 1e-11
+        assert [r[k] for k in DIMENSION_KINDS] == [n - 6] * 3
+    ext = table.extremes[f"{n}:anti"]
+    c_star = ext["c_star_value"]
+    assert 0.0 < c_star < 1.0 and ext["residual"] < 1e-10
+    at = table.row(n, "anti", c_star)
+    inside = next(r for r in table.rows if r["label"].startswith("c_star inside"))
+    outside = next(r for r in table.rows if r["label"].startswith("c_star outside"))
+    assert inside["c"] < c_star < outside["c"]
+    assert at["nonempty"] and inside["nonempty"] and not outside["nonempty"]
+    assert outside["best_residual"] > 1e-6          # no near-solution beyond c*_N
+    # at the critical value the kinds differ: real 1, Zariski N-5 (DESIGN.md)
+    assert at["real"] == 1 and at["zariski"] == n - 5
+    paths = table.write(tmp_path)
+    with open(paths["csv"]) as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == len(table.rows) and rows[0]["zariski"] != "zariski"
+    assert json.loads(open(paths["json"]).read())["dimension_kinds"] == list(DIMENSION_KINDS)
+    assert "| N |" in open(paths["md"]).read()
+    assert open(paths["png"], "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+def test_degenerate_points_are_separated_not_averaged():
+    # b_even = u, b_odd = v is on every fibre of M_8^+ (closure sums cancel), and folds back
+    n, c = 8, 0.25
+    u = np.array([0.0, 0.0, 1.0])
+    v = np.array([np.sqrt(1 - c * c), 0.0, c])
+    fold = np.array([u if k % 2 == 0 else v for k in range(n)])
+    item = SweepItem("table.fibre", n, "oriented", c,
+                     {"starts": 4, "samples": 1, "start_hinges": [fold.tolist()]})
+    res = fibre_task(item, 3)
+    row = _summarise(n, "oriented", c, "grid", res, None)
+    assert "folds back (b_{n+1} = b_{n-1})" in row["degenerate_strata"]
+    assert row["degenerate_samples"] >= 1
+    folded = [s for s in res["samples"] if s["degenerate"]]
+    assert all("dimensions" not in s for s in folded)          # never used for a dimension
+    if row["generic_samples"]:
+        assert row["zariski"] == n - 6
