@@ -71,6 +71,7 @@ from ..errors import InvalidInputError
 from ..homotopy.newton import newton
 from ..moduli.configuration import Configuration
 from ..moduli.equations import KaleidocycleEquations
+from ..moduli.gauge import orbit_directions
 from ..moduli.validation import check_orientation, orientation_sign
 from .frames import frame_angles, tangents
 
@@ -872,8 +873,7 @@ def orbit_vs_trace(configuration: Configuration, equation: str | None = None,
 # ---------------------------------------------------------------------------- comparisons
 def _orbit_basis(b: np.ndarray) -> np.ndarray:
     """Orthonormal basis (3N, 3) of the O(3)-orbit directions (w x b_n)."""
-    cols = [np.cross(np.broadcast_to(e, b.shape), b).ravel() for e in np.eye(3)]
-    q, _ = np.linalg.qr(np.stack(cols, axis=1))
+    q, _ = np.linalg.qr(orbit_directions(b))
     return q
 
 

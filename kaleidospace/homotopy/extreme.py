@@ -36,7 +36,7 @@ import scipy.linalg as la
 from ..errors import InvalidInputError
 from ..moduli.configuration import Configuration
 from ..moduli.equations import KaleidocycleEquations
-from ..moduli.gauge import to_gauge
+from ..moduli.gauge import random_hinges, to_gauge
 from ..moduli.validation import check_n, check_orientation
 from .kkt import (
     bordered_kkt,
@@ -161,9 +161,7 @@ def _random_start(eq: KaleidocycleEquations, rng: np.random.Generator) -> np.nda
     """A point of M_N (gauge unknowns) from random hinges, or None when Newton fails."""
     full = KaleidocycleEquations(eq.n, eq.orientation)
     for _ in range(20):
-        b = rng.normal(size=(eq.n, 3))
-        b /= np.linalg.norm(b, axis=1)[:, None]
-        res = _project(full, full.join(b))
+        res = _project(full, full.join(random_hinges(eq.n, rng)))
         if not res.success:
             continue
         bb, c = full.split(res.x)

@@ -18,10 +18,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InvalidInputError
+from ..moduli.configuration import Configuration
 from ..moduli.equations import KaleidocycleEquations
+from ..moduli.gauge import random_hinges
 from ..moduli.validation import check_n, check_orientation
 from .extreme import _fibre_feasible, _random_start, critical_point, extreme_sequence, extreme_value
 from .newton import NewtonOptions, newton
+from .sampling import degeneracy
 
 __all__ = ["Endpoint", "ImageInterval", "image_interval", "paper_image", "involution_check",
            "small_n_check", "LimitResult", "extrapolate_limit", "limit_of_n_arccos",
@@ -185,9 +188,11 @@ def small_n_check(n: int, orientation: str, starts: int = 50, seed: int = 0) -> 
     """N <= 5: every real point reached from seeded random starts on M_N is degenerate, as the
     paper says (no Kaleidocycles with nu in (0, pi)).
 
-    Degenerate means: |c| = 1 (all hinges parallel) or the curve folds back on itself
-    (b_{n+2} = b_n, so gamma_{n+1} = gamma_{n-1}); such points do solve (eq:DH) with c in
-    (-1, 1) — e.g. b = (b_0, b_1, b_0, b_1) for N = 4 oriented — but are not Kaleidocycles.
+    Degenerate is decided by :func:`kaleidospace.homotopy.sampling.degeneracy` (tolerance
+    1e-6): neighbouring hinges parallel (|c| = 1), the curve folding back on itself
+    (b_{n+1} = b_{n-1}, so gamma_{n+1} = gamma_{n-1}) or all hinges in one plane; such points
+    do solve (eq:DH) with c in (-1, 1) — e.g. b = (b_0, b_1, b_0, b_1) for N = 4 oriented —
+    but are not Kaleidocycles.
 
     Returns counts of converged non-degenerate / degenerate points and failures, the largest
     |c| gap from 1 among converged points and the method.
@@ -197,26 +202,26 @@ def small_n_check(n: int, orientation: str, starts: int = 50, seed: int = 0) -> 
     eq = KaleidocycleEquations(n, orientation)
     rng = np.random.default_rng(seed)
     conv_nondeg = conv_deg = failed = 0
-    kinds = {"parallel": 0, "folded": 0}
+    kinds = {"parallel": 0, "folded": 0, "planar": 0}
     cs = []
     for _ in range(starts):
-        b = rng.normal(size=(n, 3))
-        b /= np.linalg.norm(b, axis=1)[:, None]
-        r = newton(eq.residual, eq.jacobian, eq.join(b), NewtonOptions(atol=1e-12, max_iters=60),
-                   row_sites=eq.row_sites, col_sites=eq.column_sites)
+        r = newton(eq.residual, eq.jacobian, eq.join(random_hinges(n, rng)),
+                   NewtonOptions(atol=1e-12, max_iters=60), row_sites=eq.row_sites,
+                   col_sites=eq.column_sites)
         if not r.success:
             failed += 1
             continue
         c = float(r.x[-1])
         cs.append(c)
         bb = eq.split(r.x)[0]
-        nxt2 = np.vstack([bb[2:], eq.sign * bb[:2]])
-        parallel = abs(abs(c) - 1) < 1e-6
-        # the curve folds back (gamma_{n+1} = gamma_{n-1}) where b_{n+2} = b_n
-        folded = bool(np.any(np.linalg.norm(nxt2 - bb, axis=1) < 1e-6))
-        if parallel or folded:
+        flags = degeneracy(Configuration(bb / np.linalg.norm(bb, axis=1)[:, None], orientation),
+                           tol=1e-6)
+        # Newton creeps towards |c| = 1 (a singular point), so |b_n x b_{n+1}| = sqrt(1 - c^2)
+        # lags behind |c| - 1: test both
+        parallel = flags["parallel_neighbours"] or abs(abs(c) - 1) < 1e-6
+        if parallel or flags["degenerate"]:
             conv_deg += 1
-            kinds["parallel" if parallel else "folded"] += 1
+            kinds["parallel" if parallel else "folded" if flags["fold"] else "planar"] += 1
         else:
             conv_nondeg += 1
     return {"n": n, "orientation": orientation, "starts": starts, "converged_nondegenerate":

@@ -49,6 +49,7 @@ from ..errors import InvalidInputError
 from ..moduli.configuration import Configuration
 from ..moduli.curve import DEGENERATE_CROSS_TOL
 from ..moduli.equations import KaleidocycleEquations
+from ..moduli.gauge import orbit_basis, orbit_directions, random_hinges
 from ..moduli.validation import check_c, check_n, check_orientation
 from .linalg import min_norm_step
 from .newton import NewtonOptions, NewtonResult, newton
@@ -77,24 +78,6 @@ def _rng(seed: int | np.random.Generator | None) -> np.random.Generator:
 
 def _seed_value(seed: int | np.random.Generator | None) -> int | None:
     return None if isinstance(seed, np.random.Generator) or seed is None else int(seed)
-
-
-def random_hinges(n: int, rng: np.random.Generator) -> np.ndarray:
-    """N hinges independent and uniform on S^2 (normalised Gaussians), shape (N, 3)."""
-    b = rng.normal(size=(n, 3))
-    return b / np.linalg.norm(b, axis=1)[:, None]
-
-
-def orbit_directions(b: np.ndarray) -> np.ndarray:
-    r"""Tangent vectors of the O(3) orbit at b: columns :math:`(e_a \times b_n)_n`, shape (3N, 3).
-
-    Real or complex ``b`` of shape (N, 3). Their rank is 3 unless all hinges are parallel,
-    :math:`b_n = \pm u` (then 2: the rotations about u fix b). A planar configuration (hinges
-    spanning a plane) still has a 3-dimensional orbit: only a reflection fixes it.
-    """
-    b = np.asarray(b)
-    eye = np.eye(3)
-    return np.stack([np.cross(eye[a], b).ravel() for a in range(3)], axis=1)
 
 
 def _project(eq: KaleidocycleEquations, x0: np.ndarray,
@@ -330,18 +313,11 @@ def _positive_int(value: object, name: str) -> int:
 
 
 # ---------------------------------------------------------------------------- random walk
-def _orthonormal_orbit(b: np.ndarray, rtol: float = 1e-10) -> np.ndarray:
-    """Orthonormal basis (3N, r) of the orbit tangent space at b, r its numerical rank."""
-    u, s, _ = np.linalg.svd(orbit_directions(b), full_matrices=False)
-    r = int(np.sum(s > rtol * max(s[0], 1e-300)))
-    return u[:, :r]
-
-
 def fibre_tangent(eq: KaleidocycleEquations, x: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Project v onto ker J(x) and orthogonally to the O(3) orbit directions (O(N) work)."""
     jac = eq.jacobian(x)
     w = v - min_norm_step(jac, jac @ v, row_sites=eq.row_sites, col_sites=eq.column_sites)
-    q = _orthonormal_orbit(eq.split(x)[0])
+    q = orbit_basis(eq.split(x)[0])
     return w - q @ (q.T @ w)
 
 

@@ -41,6 +41,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ..errors import InvalidInputError
+from ..moduli.gauge import orbit_directions
 from .newton import NewtonOptions, newton
 
 __all__ = ["TraceCode", "TraceOptions", "SingularPoint", "TraceResult", "trace_curve",
@@ -151,9 +152,8 @@ def hinge_orbit(n: int, extra: int = 0) -> Callable[[np.ndarray], np.ndarray]:
     (such as c).
     """
     def orbit(x: np.ndarray) -> np.ndarray:
-        b = np.asarray(x[: 3 * n]).reshape(n, 3)
-        cols = [np.concatenate([np.cross(e, b).ravel(), np.zeros(extra)]) for e in np.eye(3)]
-        return np.stack(cols, axis=1)
+        dirs = orbit_directions(np.asarray(x[: 3 * n]).reshape(n, 3))
+        return np.vstack([dirs, np.zeros((extra, 3), dtype=dirs.dtype)])
     return orbit
 
 
