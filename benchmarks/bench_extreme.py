@@ -102,8 +102,13 @@ def main() -> None:
         t = time.perf_counter()
         r = extreme_value(n, "anti", starts=0, x0=warm_start(ref, n))
         dt = time.perf_counter() - t
+        t = time.perf_counter()
+        r2 = extreme_value(n, "anti", starts=2, seed=1)
+        dt2 = time.perf_counter() - t
         print(f"N = {n:>5}: c* = {r.c_star:.15f}, N arccos = {r.n_arccos:.12f}, residual "
-              f"{r.residual:.1e}, {dt:.2f} s (warm start from N = {ref.n})")
+              f"{r.residual:.1e}, {dt:.2f} s (warm start from N = {ref.n}); from 2 random "
+              f"starts: {dt2:.2f} s, {r2.agreeing_starts}/2 agree, |diff| "
+              f"{abs(r2.c_star - r.c_star):.1e}")
         ref = r
     ns = [100, 300, 1000, 3000]
     times = [newton_step_time(n, rs[-1]) for n in ns]

@@ -56,6 +56,9 @@ __all__ = ["extreme_sequence", "resample_hinges", "warm_start", "CriticalPoint",
 DEGENERATE_C_TOL = 1e-6
 #: the dense second-order check (projected Hessian) is run up to this N
 SECOND_ORDER_MAX_N = 300
+#: above this N, random starts are made at CONTINUATION_BASE_N and carried up in N
+CONTINUATION_MIN_N = 100
+CONTINUATION_BASE_N = 40
 #: two starts "agree" when their critical values differ by less than this
 AGREEMENT_TOL = 1e-10
 
@@ -113,7 +116,7 @@ class ExtremeResult:
     agreeing_starts: int
     spread: float
     start_values: list[float]
-    local_extremum: bool
+    local_extremum: bool | None  # None: second-order check not run (N > SECOND_ORDER_MAX_N)
     hessian_kernel: int
     hessian_eigenvalues: list[float]
     method: str
@@ -402,8 +405,13 @@ def extreme_value(n: int, orientation: str = "anti", starts: int = 4, seed: int 
     if x0 is not None:
         points.append(critical_point(n, orientation, sense, x0=np.asarray(x0, dtype=float),
                                      rng=np.random.default_rng([seed, 10**6]), warm_polish=True))
+    carried = n > CONTINUATION_MIN_N
     for k in range(int(starts)):
-        points.append(critical_point(n, orientation, sense, rng=np.random.default_rng([seed, k])))
+        rng = np.random.default_rng([seed, k])
+        if carried:
+            points.append(_carried_start(n, orientation, sense, rng))
+        else:
+            points.append(critical_point(n, orientation, sense, rng=rng))
     good = [p for p in points if p.converged and p.is_local_extremum and p.kkt_residual < 1e-10]
     degenerate = sum(p.degenerate for p in points)
     notes = []
@@ -417,15 +425,24 @@ def extreme_value(n: int, orientation: str = "anti", starts: int = 4, seed: int 
     spread = float(max(finite) - min(finite)) if finite else float("nan")
     if degenerate:
         notes.append(f"{degenerate} start(s) ran into a degenerate endpoint c = +-1")
+    if best.hessian_kernel < 0:
+        notes.append(f"second-order check skipped (N > {SECOND_ORDER_MAX_N}): the critical "
+                     "point is not verified to be a local extremum")
     if agreeing < len(points):
         notes.append(f"{len(points) - agreeing} of {len(points)} starts ended elsewhere: "
                      + ", ".join(f"{v:.15g}" for v in values))
+    if carried and starts:
+        notes.append(f"each random start was made at N = {_carry_base(n, orientation)} and carried "
+                     f"to N = {n} by continuation in N (doubling N, resampled warm starts, "
+                     "KKT polish, second-order check up to N = "
+                     f"{SECOND_ORDER_MAX_N})")
     result = ExtremeResult(
         n=n, orientation=orientation, sense=sense, c_star=best.c, c_star_digits=repr(best.c),
         configuration=_configuration(eq, best.x), multipliers=best.lam,
         residual=best.kkt_residual, feasibility_residual=best.feasibility_residual,
         starts=len(points), agreeing_starts=agreeing, spread=spread, start_values=values,
-        local_extremum=best.is_local_extremum, hessian_kernel=best.hessian_kernel,
+        local_extremum=best.is_local_extremum if best.hessian_kernel >= 0 else None,
+        hessian_kernel=best.hessian_kernel,
         hessian_eigenvalues=[float(v) for v in best.hessian_eigenvalues[:6]],
         method="regularised SQP ascent on M_N + bordered KKT Newton (gauge mod O(3))",
         seconds=0.0, seed=seed, notes=notes)
@@ -434,6 +451,42 @@ def extreme_value(n: int, orientation: str = "anti", starts: int = 4, seed: int 
         result = refine_extreme(result, digits)
     result.seconds = time.perf_counter() - t0
     return result
+
+
+def _carry_base(n: int, orientation: str) -> int:
+    """Starting N of the continuation in N: 40 (41 when an oriented odd N must stay odd)."""
+    base = CONTINUATION_BASE_N
+    return base + 1 if (orientation == "oriented" and n % 2 == 1 and base % 2 == 0) else base
+
+
+def _carried_start(n: int, orientation: str, sense: int,
+                   rng: np.random.Generator) -> CriticalPoint:
+    """A random start made at a small N and carried to N by continuation in N."""
+    m = _carry_base(n, orientation)
+    point = critical_point(m, orientation, sense, rng=rng)
+    while m < n and point.converged:
+        eq_m = KaleidocycleEquations(m, orientation, gauge=True)
+        cfg = _configuration(eq_m, point.x)
+        m_next = min(2 * m, n)
+        if orientation == "oriented" and n % 2 == 1 and m_next % 2 == 0:
+            m_next += 1
+        m_next = min(m_next, n)
+        base = cfg.involution() if (orientation == "oriented" and m % 2 == 1) else cfg
+        b = resample_hinges(base.hinges, base.sign, m_next)
+        if base is not cfg:
+            b = b * ((-1.0) ** np.arange(m_next))[:, None]
+        full = KaleidocycleEquations(m_next, orientation)
+        proj = _project(full, full.join(b))
+        if not proj.success:
+            point.converged = False
+            point.message = f"continuation in N failed at N = {m_next} (projection)"
+            break
+        bb, c = full.split(proj.x)
+        eq_next = KaleidocycleEquations(m_next, orientation, gauge=True)
+        point = critical_point(m_next, orientation, sense, x0=eq_next.join(to_gauge(bb)[0], c),
+                               rng=rng, warm_polish=True)
+        m = m_next
+    return point
 
 
 def extreme_configuration(n: int, orientation: str = "anti", seed: int = 0,
@@ -623,6 +676,6 @@ def extreme_sequence(ns, orientation: str = "anti", starts: int = 0, seed: int =
         if x0 is not None and starts == 0:
             r.method = f"continuation in N (warm start from N = {prev.n}) + bordered KKT Newton"
         out.append(r)
-        if r.local_extremum and r.residual < 1e-10:
+        if r.local_extremum is not False and r.residual < 1e-10:
             prev = r
     return out
