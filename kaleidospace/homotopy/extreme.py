@@ -57,7 +57,7 @@ DEGENERATE_C_TOL = 1e-6
 #: the dense second-order check (projected Hessian) is run up to this N
 SECOND_ORDER_MAX_N = 300
 #: above this N, random starts are made at CONTINUATION_BASE_N and carried up in N
-CONTINUATION_MIN_N = 100
+CONTINUATION_MIN_N = 60
 CONTINUATION_BASE_N = 40
 #: two starts "agree" when their critical values differ by less than this
 AGREEMENT_TOL = 1e-10
