@@ -10,7 +10,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import click
-import numpy as np
 
 from ..errors import InvalidInputError
 from ..moduli.configuration import Configuration
@@ -44,20 +43,13 @@ def _configuration(n: int, orientation: str, c: float | None, seed: int
         res = extreme_configuration(n, orientation, seed=seed)
         return res.configuration, {"source": "extreme", "c_star": res.c_star,
                                    "extreme_residual": res.residual, "seed": seed}
-    from ..homotopy.newton import newton
-    from ..moduli.equations import KaleidocycleEquations
+    from ..homotopy.sampling import sample_fibre
     c = check_c(c)
-    eq = KaleidocycleEquations(n, orientation, c=c)
-    rng = np.random.default_rng(seed)
-    for attempt in range(20):
-        b = rng.normal(size=(n, 3))
-        b /= np.linalg.norm(b, axis=1)[:, None]
-        r = newton(eq.residual, eq.jacobian_dense, eq.join(b))
-        if r.success:
-            bb = eq.split(r.x)[0]
-            return Configuration(bb / np.linalg.norm(bb, axis=1)[:, None], orientation), {
-                "source": "newton-projected random", "c": c, "residual": r.residual,
-                "seed": seed, "attempts": attempt + 1}
+    found = sample_fibre(n, orientation, c, samples=1, seed=seed, max_starts=20)
+    if found.nonempty:
+        return found.configurations[0], {
+            "source": "newton-projected random", "c": c, "residual": found.residuals[0],
+            "seed": seed, "attempts": found.starts}
     raise InvalidInputError(f"no configuration found on the fibre at c = {c} "
                             f"(N = {n}, {orientation}) in 20 seeded attempts")
 

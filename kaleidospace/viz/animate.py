@@ -19,10 +19,7 @@ from ..errors import InvalidInputError
 from .motion import Motion
 from .render import (
     LAYERS,
-    draw_centre_curve,
-    draw_hinges,
-    draw_linkage,
-    draw_strip,
+    draw_layers,
     principal_rotation,
     rotate_linkage,
     set_equal_limits,
@@ -102,14 +99,7 @@ def animate_motion(motion: Motion, out: str | Path, layers: tuple[str, ...] = ("
         ax.cla()
         ax.view_init(elev=elev, azim=azim)
         link = links[k]
-        if "links" in layers:
-            draw_linkage(ax, link)
-        if "strip" in layers:
-            draw_strip(ax, link)
-        if "curve" in layers:
-            draw_centre_curve(ax, link)
-        if "hinges" in layers:
-            draw_hinges(ax, link)
+        draw_layers(ax, link, layers)
         set_equal_limits(ax, allpts)
         ax.set_title(f"{label}\nt = {motion.times[k]:.3f}", fontsize=8)
         return []

@@ -92,6 +92,21 @@ def draw_centre_curve(ax, link: Linkage, colour: str = "k", linewidth: float = 1
         ax.scatter(g[:-1, 0], g[:-1, 1], g[:-1, 2], color=colour, s=10, depthshade=False)
 
 
+def draw_layers(ax, link: Linkage, layers: tuple[str, ...], alpha: float | None = None) -> None:
+    """Draw the requested layers ('links', 'strip', 'curve', 'hinges') of a linkage."""
+    if "links" in layers:
+        if alpha is None:
+            draw_linkage(ax, link)
+        else:
+            draw_linkage(ax, link, alpha=alpha)
+    if "strip" in layers:
+        draw_strip(ax, link)
+    if "curve" in layers:
+        draw_centre_curve(ax, link)
+    if "hinges" in layers:
+        draw_hinges(ax, link)
+
+
 def draw_hinges(ax, link: Linkage, colour: str = "tab:red", linewidth: float = 2.5) -> None:
     """Add the hinge segments gamma_n +- (h/2) b_n."""
     g, b = link.gamma[:-1], link.hinges[:-1]
@@ -168,14 +183,7 @@ def plot_configuration(config: Configuration | Linkage, layers: Iterable[str] = 
     ax.view_init(elev=elev, azim=azim)
     if alpha is None:
         alpha = 1.0 if layers == ("links",) else 0.3
-    if "links" in layers:
-        draw_linkage(ax, link, alpha=alpha)
-    if "strip" in layers:
-        draw_strip(ax, link)
-    if "curve" in layers:
-        draw_centre_curve(ax, link)
-    if "hinges" in layers:
-        draw_hinges(ax, link)
+    draw_layers(ax, link, layers, alpha=alpha)
     set_equal_limits(ax, link.tetrahedra)
     if title:
         ax.set_title(title)
