@@ -148,7 +148,7 @@ def witness_set(system: PolynomialSystem, dimension: int, seed: int | None = 0,
                 tracker_options: TrackerOptions | None = None,
                 monodromy_options: MonodromyOptions | None = None,
                 residual_tol: float = 1e-8, newton_attempts: int = 50,
-                max_rounds: int = 4) -> WitnessSet:
+                max_rounds: int = 8) -> WitnessSet:
     """Witness set of the ``dimension``-dimensional part of V(system).
 
     Parameters
@@ -170,7 +170,8 @@ def witness_set(system: PolynomialSystem, dimension: int, seed: int | None = 0,
         Witness points must satisfy max |F| <= residual_tol.
     max_rounds : int
         ``monodromy``: rounds of loops (each until ``stop_after`` loops bring nothing new)
-        run until the trace test passes.
+        run until the trace test passes (default 8: for the N = 7 generic fibre, degree 14,
+        one seed in six needed 8 rounds; rounds after a passed trace test are not run).
 
     Returns
     -------
