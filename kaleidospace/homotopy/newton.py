@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import InvalidInputError
 from .linalg import min_norm_step
 
 __all__ = ["NewtonCode", "NewtonOptions", "NewtonResult", "newton"]
@@ -62,8 +63,11 @@ class NewtonOptions:
     @classmethod
     def preset(cls, name: str) -> NewtonOptions:
         """'default', 'fast' (1e-10, 15 iterations) or 'conservative' (1e-14, 60)."""
-        return {"default": cls(), "fast": cls(atol=1e-10, max_iters=15),
-                "conservative": cls(atol=1e-14, max_iters=60)}[name]
+        presets = {"default": cls(), "fast": cls(atol=1e-10, max_iters=15),
+                   "conservative": cls(atol=1e-14, max_iters=60)}
+        if name not in presets:
+            raise InvalidInputError(f"preset must be one of {sorted(presets)}, got {name!r}")
+        return presets[name]
 
 
 @dataclass
