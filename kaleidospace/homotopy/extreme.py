@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 import mpmath
 import numpy as np
 import scipy.linalg as la
+import scipy.sparse as sp
 
 from ..errors import InvalidInputError
 from ..moduli.configuration import Configuration
@@ -179,8 +180,6 @@ def _augmented_multipliers(eq, x, sense):
     """Least-squares multipliers: argmin |J^T lam - sense e_c|."""
     j = eq.jacobian(x)
     m, k = j.shape
-    import scipy.sparse as sp
-
     aug = sp.bmat([[sp.identity(k), j.T], [j, -1e-24 * sp.identity(m)]], format="csr")
     rhs = np.zeros(k + m)
     rhs[k - 1] = sense
@@ -197,8 +196,6 @@ def _sqp_ascent(eq, x, sense, max_iters=200, grad_tol=1e-9, mu=1.0):
     step of length ~ 1/mu, small mu the Newton step; mu shrinks after an accepted step (sense*c
     increased) and grows after a rejected one. Returns (x, lam, steps, |projected gradient|).
     """
-    import scipy.sparse as sp
-
     sites = kkt_sites(eq)
     k = x.size
     c = x[-1]
@@ -241,7 +238,6 @@ def _slice_vector(eq, rng):
 
 
 def _kkt_newton(eq, x, lam, sense, r, max_iters=30, tol=1e-14):
-    sites = None
     z = np.concatenate([x, lam])
     k = x.size
     res = np.inf
