@@ -56,7 +56,7 @@ import numpy as np
 from ..errors import ConvergenceError, InvalidInputError
 from ..homotopy.extreme import default_sense, extreme_value
 from ..homotopy.images import InvolutionResult, involution_check
-from ..homotopy.kkt import kkt_matrix, kkt_residual, multipliers, projected_hessian
+from ..homotopy.kkt import kkt_dense, kkt_residual, multipliers, projected_hessian
 from ..homotopy.tracing import TraceCode, TraceOptions, curve_tangent, foot_point, trace_curve
 from ..moduli.configuration import Configuration
 from ..moduli.equations import KaleidocycleEquations
@@ -102,7 +102,7 @@ class KktCurve:
         return kkt_residual(self.eq, z[: self.k], z[self.k:], self.sense)
 
     def jacobian(self, z: np.ndarray) -> np.ndarray:
-        return kkt_matrix(self.eq, z[: self.k], z[self.k:]).toarray()
+        return kkt_dense(self.eq, z[: self.k], z[self.k:])
 
     def hinges(self, z: np.ndarray) -> np.ndarray:
         return self.eq.split(z[: self.k])[0]

@@ -57,7 +57,8 @@ from .linalg import (
     single_blas_thread,
 )
 
-__all__ = ["kkt_residual", "kkt_matrix", "gradient_of_constraints_t", "hessian_of_lagrangian",
+__all__ = ["kkt_residual", "kkt_matrix", "kkt_dense", "gradient_of_constraints_t",
+           "hessian_of_lagrangian",
            "hessian_pattern", "hessian_values", "hessian_dense", "KKTSolver",
            "kkt_sites", "bordered_kkt", "multipliers", "projected_gradient", "ProjectedHessian",
            "projected_hessian"]
@@ -208,6 +209,18 @@ def kkt_matrix(eq: KaleidocycleEquations, x: np.ndarray, lam: np.ndarray) -> sp.
     j = eq.jacobian(np.asarray(x, dtype=float))
     h = hessian_of_lagrangian(eq, lam)
     return sp.bmat([[h, j.T], [j, None]], format="csr")
+
+
+def kkt_dense(eq: KaleidocycleEquations, x: np.ndarray, lam: np.ndarray) -> np.ndarray:
+    """The KKT matrix [[H, J^T], [J, 0]] of :func:`kkt_matrix` as a dense array, filled from
+    the fixed pattern of :func:`_kkt_layout` (no sparse matrix is built: the tracer's
+    corrector calls it at every iteration)."""
+    rows, cols, _, _ = _kkt_layout(eq.n, eq.sign, eq.c_free, eq.gauge, False)
+    jv = eq.jacobian_values(np.asarray(x, dtype=float))
+    size = eq.n_unknowns + eq.n_equations
+    out = np.zeros((size, size), dtype=np.result_type(jv.dtype, np.asarray(lam).dtype))
+    out[rows, cols] = np.concatenate([hessian_values(eq, lam), jv, jv])
+    return out
 
 
 @lru_cache(maxsize=128)

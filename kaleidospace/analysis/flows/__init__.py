@@ -47,6 +47,7 @@ from .orbits import (
     PeriodResult,
     closest_return,
     distance_to_orbit,
+    distances_to_orbit,
     flow_orbit,
     orbit_period,
     shifted_hinges,
@@ -57,7 +58,8 @@ __all__ = [
     "FlowResult", "FlowField", "check_equation", "default_equation", "is_singular",
     "w_system_matrix", "deformation_w", "kappa_rate", "flow_velocity", "flow_configuration",
     "integrate_flow", "dense_trajectory", "PeriodResult", "OrbitDistance", "shifted_hinges",
-    "closest_return", "orbit_period", "flow_orbit", "distance_to_orbit", "OrbitComparison",
+    "closest_return", "orbit_period", "flow_orbit", "distance_to_orbit", "distances_to_orbit",
+    "OrbitComparison",
     "FibreTangentComparison", "TraceComparison", "compare_flows", "fibre_tangent_comparison",
     "orbit_vs_trace", "check_flow_tolerances", "RTOL_RANGE", "ATOL_RANGE",
 ]

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -49,7 +50,7 @@ from .integrator import (
 MAX_PERIODS = 1000.0
 
 __all__ = ["PeriodResult", "OrbitDistance", "shifted_hinges", "closest_return", "orbit_period",
-           "flow_orbit", "distance_to_orbit"]
+           "flow_orbit", "distance_to_orbit", "distances_to_orbit"]
 
 
 def shifted_hinges(b: np.ndarray, sign: int, k: int, reverse: bool = False) -> np.ndarray:
@@ -256,9 +257,22 @@ def distance_to_orbit(configuration: Configuration, target: Configuration,
                       samples: int = 400, rtol: float = 1e-11, atol: float = 1e-12,
                       singular: str = "auto") -> OrbitDistance:
     """min over t in [0, t_max] of the distance mod O(3) between b(t) and ``target``
-    (default t_max: the period of the orbit). 0 means the target lies on the orbit."""
+    (default t_max: the period of the orbit). 0 means the target lies on the orbit.
+    The one-target form of :func:`distances_to_orbit`."""
+    return distances_to_orbit(configuration, [target], equation, t_max, samples, rtol, atol,
+                              singular)[0]
+
+
+def distances_to_orbit(configuration: Configuration, targets: Sequence[Configuration],
+                       equation: str | None = None, t_max: float | None = None,
+                       samples: int = 400, rtol: float = 1e-11, atol: float = 1e-12,
+                       singular: str = "auto") -> list[OrbitDistance]:
+    """:func:`distance_to_orbit` of every target to the orbit through ``configuration``: the
+    period (when ``t_max`` is None) and the dense trajectory are computed once for all targets
+    (the values are those of one :func:`distance_to_orbit` per target)."""
     cfg, _ = flow_configuration(configuration)
     eqn = default_equation(cfg.orientation) if equation is None else check_equation(equation)
+    samples = check_positive_int(samples, "samples", 1, MAX_SAMPLES)
     if t_max is None:
         pr = orbit_period(cfg, eqn, shifts=False, reversals=False, rtol=rtol, atol=atol,
                           singular=singular)
@@ -267,13 +281,17 @@ def distance_to_orbit(configuration: Configuration, target: Configuration,
         t_max = pr.period
     rhs, sol = dense_trajectory(cfg, eqn, t_max, rtol, atol, singular=singular)
     ts = np.linspace(0.0, t_max, samples)
-    tb = target.hinges
-    d = distances_mod_o3(np.array([rhs.hinges(sol(t)) for t in ts]), tb)
-    i = int(np.argmin(d))
-    best_t, best_d = float(ts[i]), float(d[i])
-    if 0 < i < samples - 1:
-        t, dd, _ = closest_return(sol, rhs, ts[i - 1], ts[i + 1], tb)
-        if dd < best_d:
-            best_t, best_d = t, dd
-    return OrbitDistance(best_d, best_t, float(t_max), samples, status=Status.SUCCESS,
-                         method="grid + brentq refinement")
+    grid = np.array([rhs.hinges(sol(t)) for t in ts])
+    out = []
+    for target in targets:
+        tb = target.hinges
+        d = distances_mod_o3(grid, tb)
+        i = int(np.argmin(d))
+        best_t, best_d = float(ts[i]), float(d[i])
+        if 0 < i < samples - 1:
+            t, dd, _ = closest_return(sol, rhs, ts[i - 1], ts[i + 1], tb)
+            if dd < best_d:
+                best_t, best_d = t, dd
+        out.append(OrbitDistance(best_d, best_t, float(t_max), samples, status=Status.SUCCESS,
+                                 method="grid + brentq refinement"))
+    return out

@@ -55,7 +55,7 @@ from ..circle import (
 )
 from ..collision import configuration_clearance
 from ..energies import EnergyVariation, energy_variation
-from ..flows import OrbitComparison, compare_flows, distance_to_orbit, flow_orbit
+from ..flows import OrbitComparison, compare_flows, distances_to_orbit, flow_orbit
 from ..frames import frame_from_hinges
 from ..sweep import SweepItem, register_task
 from ..tables.critical import CriticalValuesResult, critical_values_item, critical_values_task
@@ -132,8 +132,10 @@ def _orbit_on_loop(start: Configuration, equation: str, loop: FibreLoop,
     ocfgs = orbit.configurations()
     o_to_loop = max(distance_to_loop(loop, c) for c in ocfgs[::3])
     picks = loop.configurations[:: max(1, loop.points // 8)]
-    l_to_o = (max(distance_to_orbit(start, c, equation, samples=200).distance for c in picks)
-              if loop_to_orbit else None)
+    # one period and one trajectory for all picks (the orbit's period is flow_orbit's)
+    l_to_o = (max(d.distance for d in distances_to_orbit(start, picks, equation,
+                                                          t_max=orbit.period, samples=200))
+              if loop_to_orbit and picks else None)
     sums = ([float(np.sum(frame_from_hinges(c.hinges, c.orientation).curvature_angle))
              for c in ocfgs[::6]] if sum_kappa else [])
     res = OrbitOnLoop(
