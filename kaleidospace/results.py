@@ -48,6 +48,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import functools
 import json
 import math
 import os
@@ -279,6 +280,15 @@ def _convert(tp: Any, v: Any) -> Any:
 
 def _member_of_subclass(base: type[enum.Enum], value: Any, home: str | None = None
                         ) -> enum.Enum:
+    """See :func:`_find_member` (memoised: the enum classes do not change at run time)."""
+    try:
+        return _find_member(base, value, home)
+    except TypeError:       # an unhashable value: not a member of any enum
+        raise ValueError(f"{value!r} is not a value of any {base.__name__}") from None
+
+
+@functools.lru_cache(maxsize=4096)
+def _find_member(base: type[enum.Enum], value: Any, home: str | None = None) -> enum.Enum:
     """The member with ``value`` of a subclass of the member-less enum ``base`` (a field typed
     with the base class, e.g. ``Result.status``): enums of the module ``home`` (the result
     class's own) first, then ``Status``, then the others."""
@@ -307,6 +317,13 @@ def _read_array(v: Any) -> np.ndarray:
     return np.asarray(fix(v))
 
 
+@functools.lru_cache(maxsize=512)
+def _reading_plan(cls: type) -> tuple[dict[str, Any], tuple[dataclasses.Field, ...]]:
+    """The resolved type hints and the init fields of a dataclass (computed once per class:
+    resolving the string annotations is most of the cost of reading a small result)."""
+    return typing.get_type_hints(cls), tuple(f for f in dataclasses.fields(cls) if f.init)
+
+
 def from_jsonable(cls: type, data: Mapping[str, Any]) -> Any:
     """Rebuild a dataclass ``cls`` from :func:`to_jsonable` output (nested types included).
 
@@ -318,11 +335,9 @@ def from_jsonable(cls: type, data: Mapping[str, Any]) -> Any:
     if not isinstance(data, Mapping):
         raise TypeError(f"from_jsonable({cls.__name__}): expected a mapping, got "
                         f"{type(data).__name__}")
-    hints = typing.get_type_hints(cls)
+    hints, fields = _reading_plan(cls)
     kwargs = {}
-    for f in dataclasses.fields(cls):
-        if not f.init:
-            continue
+    for f in fields:
         if (f.name == "status" and f.name in data and isinstance(data[f.name], str)
                 and not len(hints.get("status", StatusCode))):
             codes = getattr(cls, "status_codes", None)

@@ -45,6 +45,8 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import hashlib
 import importlib
 import json
@@ -67,7 +69,7 @@ from .store import ItemKey, ResultStore, StoreError, canonical_json
 
 __all__ = ["SweepItem", "SweepResult", "run_sweep", "register_task", "task_target",
            "item_seed", "registered_kinds", "DEFAULT_WORKERS", "THREAD_ENV", "watch_parent",
-           "worker_init", "PARENT_WATCH_INTERVAL"]
+           "worker_init", "PARENT_WATCH_INTERVAL", "shared_pool"]
 
 #: environment variables set to "1" in every worker before numpy is imported there
 THREAD_ENV = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
@@ -370,40 +372,83 @@ def _run_local(n_workers: int, jobs: Sequence[tuple[int, list[int]]], items: lis
     return "inline"
 
 
-def _run_pool(n_workers: int, jobs: Sequence[tuple[int, list[int]]], items: list[SweepItem],
-              seeds: list[int], targets: dict[str, str], accept: Callable, progress: bool,
-              desc: str) -> None:
+#: the pool of the innermost :func:`shared_pool` block (None outside one)
+_SHARED_POOL: contextvars.ContextVar = contextvars.ContextVar("kaleidospace_shared_pool",
+                                                              default=None)
+
+
+@contextlib.contextmanager
+def _spawn_pool(n_workers: int):
+    """A local process pool of ``n_workers`` spawned workers with one BLAS thread each (the
+    thread limits are in the environment the workers inherit before they import numpy)."""
     import multiprocessing as mp
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    from concurrent.futures import ProcessPoolExecutor
 
     saved = {v: os.environ.get(v) for v in THREAD_ENV}
-    for v in THREAD_ENV:          # inherited by the spawned workers before they import numpy
+    for v in THREAD_ENV:
         os.environ[v] = "1"
     try:
-        ctx = mp.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=n_workers, mp_context=ctx,
-                                 initializer=worker_init, initargs=(os.getpid(),)) as pool, \
-                _progress(len(jobs), desc, progress) as bar:
-            futures = {pool.submit(execute_item, targets[items[first].kind],
-                                   to_jsonable(items[first]), seeds[first]): first
-                       for first, _ in jobs}
-            try:
-                remaining = set(futures)
-                while remaining:
-                    done, remaining = wait(remaining, return_when=FIRST_COMPLETED)
-                    for fut in done:
-                        accept(futures[fut], fut.result())
-                        bar.update(1)
-            except BaseException:
-                for fut in futures:
-                    fut.cancel()
-                raise
+        with ProcessPoolExecutor(max_workers=n_workers, mp_context=mp.get_context("spawn"),
+                                 initializer=worker_init, initargs=(os.getpid(),)) as pool:
+            yield pool
     finally:
         for v, old in saved.items():
             if old is None:
                 os.environ.pop(v, None)
             else:
                 os.environ[v] = old
+
+
+@contextlib.contextmanager
+def shared_pool(workers: int | None = None):
+    """Run the local sweeps of the enclosed block on one process pool (e.g. the extremes and
+    then the fibres of a table): the workers are spawned, and import the package, once instead
+    of once per sweep. ``workers`` as in :func:`run_sweep` (default :data:`DEFAULT_WORKERS`);
+    with one worker nothing is started (the sweeps run inline). Sweeps on a Dask scheduler
+    are not affected. Results do not depend on it."""
+    n = DEFAULT_WORKERS if workers is None else check_positive_int(workers, "workers", 1, 1024)
+    if n <= 1:
+        yield None
+        return
+    with _spawn_pool(n) as pool:
+        token = _SHARED_POOL.set((n, pool))
+        try:
+            yield pool
+        finally:
+            _SHARED_POOL.reset(token)
+
+
+def _run_pool(n_workers: int, jobs: Sequence[tuple[int, list[int]]], items: list[SweepItem],
+              seeds: list[int], targets: dict[str, str], accept: Callable, progress: bool,
+              desc: str) -> None:
+    shared = _SHARED_POOL.get()
+    with contextlib.ExitStack() as stack:
+        pool = (shared[1] if shared is not None and shared[0] >= n_workers
+                else stack.enter_context(_spawn_pool(n_workers)))
+        _run_on(pool, jobs, items, seeds, targets, accept, progress, desc)
+
+
+def _run_on(pool, jobs: Sequence[tuple[int, list[int]]], items: list[SweepItem],
+            seeds: list[int], targets: dict[str, str], accept: Callable, progress: bool,
+            desc: str) -> None:
+    """Submit the jobs to ``pool`` and accept the results as they come."""
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    with _progress(len(jobs), desc, progress) as bar:
+        futures = {pool.submit(execute_item, targets[items[first].kind],
+                               to_jsonable(items[first]), seeds[first]): first
+                   for first, _ in jobs}
+        try:
+            remaining = set(futures)
+            while remaining:
+                done, remaining = wait(remaining, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    accept(futures[fut], fut.result())
+                    bar.update(1)
+        except BaseException:
+            for fut in futures:
+                fut.cancel()
+            raise
 
 
 #: seconds to wait for a Dask scheduler to answer before giving up with one line

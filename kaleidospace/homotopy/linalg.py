@@ -47,7 +47,8 @@ import scipy.sparse.linalg as spla
 
 from ..moduli.equations import KaleidocycleEquations
 
-__all__ = ["min_norm_step", "solve_bordered", "zigzag_ordering", "DEFAULT_REGULARISATION",
+__all__ = ["min_norm_step", "min_norm_steps", "QR_RANK_RATIO", "solve_bordered",
+           "zigzag_ordering", "DEFAULT_REGULARISATION",
            "DENSE_FALLBACK_MAX", "BorderedPlan", "bordered_plan", "BorderedLU",
            "AugmentedSolver", "augmented_solver", "single_blas_thread"]
 
@@ -606,3 +607,55 @@ def min_norm_step(jac, rhs: np.ndarray, regularisation: float = DEFAULT_REGULARI
     for _ in range(refine):
         sol = sol + solve(b - aug @ sol)
     return sol[:k]
+
+
+#: a batched QR step is used when min |R_ii| / max |R_ii| of the triangular factor is above
+#: this; below it (near rank deficiency) the step of that point is the SVD least-squares one
+QR_RANK_RATIO = 1e-8
+
+
+def min_norm_steps(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Minimum-norm solutions dx[k] of J[k] dx = rhs[k] for a stack of dense Jacobians
+    ``jac`` (K, m, k) and right-hand sides (K, m): the batched form of :func:`min_norm_step`
+    (real or complex).
+
+    One batched QR of the J^H (m <= k; of J when m > k, least squares) for the whole stack,
+    then triangular solves: a few numpy calls instead of K LAPACK least-squares calls. A point
+    whose triangular factor is nearly singular (min |R_ii| <= :data:`QR_RANK_RATIO`
+    max |R_ii|, or not finite) gets the SVD step of ``numpy.linalg.lstsq`` (``rcond=None``)
+    instead, so that rank-deficient Jacobians keep the cut-off of the one-point step; the
+    steps agree with :func:`min_norm_step` to round-off. A row whose SVD fails (non-finite
+    input) is NaN.
+    """
+    jac = np.asarray(jac)
+    rhs = np.asarray(rhs)
+    kk, m, k = jac.shape
+    dtype = np.result_type(jac.dtype, rhs.dtype, float)
+    out = np.empty((kk, k), dtype=dtype)
+    if kk == 0:
+        return out
+    finite = np.all(np.isfinite(jac.reshape(kk, -1)), axis=1) & np.all(np.isfinite(rhs), axis=1)
+    ok = np.zeros(kk, dtype=bool)
+    if finite.any():
+        jf, bf = jac[finite], rhs[finite]
+        wide = m <= k
+        q, r = np.linalg.qr(np.conj(np.swapaxes(jf, 1, 2)) if wide else jf)
+        diag = np.abs(np.diagonal(r, axis1=1, axis2=2))
+        good = diag.min(axis=1) > QR_RANK_RATIO * diag.max(axis=1)
+        if good.any():
+            qg, rg, bg = q[good], r[good], bf[good]
+            if wide:   # J = R^H Q^H: R^H y = rhs, dx = Q y
+                y = np.linalg.solve(np.conj(np.swapaxes(rg, 1, 2)), bg[..., None])[..., 0]
+                dx = np.einsum("kij,kj->ki", qg, y)
+            else:      # J = Q R: R dx = Q^H rhs
+                dx = np.linalg.solve(rg, np.einsum("kji,kj->ki", np.conj(qg), bg)[..., None])
+                dx = dx[..., 0]
+            idx = np.flatnonzero(finite)[good]
+            out[idx] = dx
+            ok[idx] = True
+    for i in np.flatnonzero(~ok):
+        try:
+            out[i] = np.linalg.lstsq(jac[i], rhs[i], rcond=None)[0]
+        except np.linalg.LinAlgError:   # (non-finite input: the SVD does not converge)
+            out[i] = np.nan
+    return out

@@ -26,9 +26,9 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..results import Result, StatusCode
-from .linalg import min_norm_step
+from .linalg import min_norm_step, min_norm_steps
 
-__all__ = ["NewtonCode", "NewtonOptions", "NewtonResult", "newton"]
+__all__ = ["NewtonCode", "NewtonOptions", "NewtonResult", "newton", "newton_many"]
 
 
 class NewtonCode(StatusCode):
@@ -148,3 +148,99 @@ def newton(residual: Callable[[np.ndarray], np.ndarray], jacobian: Callable | No
         if w and len(history) > w and res > 0.5 * history[-1 - w] and res > opt.atol:
             return NewtonResult(x, res, it + 1, last_step, history, status=NewtonCode.STAGNATED)
     return NewtonResult(x, res, opt.max_iters, last_step, history, status=NewtonCode.MAX_ITERS)
+
+
+def newton_many(evaluate: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]],
+                x0: np.ndarray, options: NewtonOptions | None = None, *,
+                step: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None
+                ) -> list[NewtonResult]:
+    """:func:`newton` from every row of ``x0`` (K, k) at once: the same iteration, stopping
+    rules and return codes per row, with the residuals, Jacobians and steps of the rows still
+    running computed together (one vectorised evaluation and one batched solve per iteration
+    instead of K Python-level Newton runs).
+
+    Parameters
+    ----------
+    evaluate : callable
+        ``evaluate(X, idx)`` -> (F (K', m), J (K', m, k)) at the rows X (K', k) of the
+        running starts ``idx`` (K',) (indices into ``x0``, e.g. to look up a per-start
+        parameter). Real or complex.
+    x0 : ndarray (K, k)
+    options : NewtonOptions
+    step : callable, optional
+        ``step(J, rhs)`` -> the minimum-norm steps of a stack (default
+        :func:`~kaleidospace.homotopy.linalg.min_norm_steps`); a row with a non-finite step
+        ends ``singular`` (where :func:`newton` would meet a LinAlgError).
+
+    Returns
+    -------
+    list of NewtonResult, one per row, in order
+    """
+    opt = options or NewtonOptions()
+    step = step or min_norm_steps
+    x = np.array(x0, dtype=np.result_type(np.asarray(x0).dtype, float), copy=True)
+    if x.ndim != 2:
+        raise InvalidInputError(f"starts must have shape (K, k), got {x.shape}")
+    kk = x.shape[0]
+    out: list[NewtonResult | None] = [None] * kk
+    if kk == 0:
+        return []
+    act = np.arange(kk)
+    f, jac = evaluate(x, act)
+    f, jac = np.asarray(f), np.asarray(jac)
+    res = np.max(np.abs(f), axis=1, initial=0.0)
+    history = [[float(r)] for r in res]
+    start = np.maximum(res, 1e-300)
+    last = np.full(kk, np.inf)
+    near = math.sqrt(opt.atol)
+
+    def finish(rows: np.ndarray, code: NewtonCode, iterations: int, resid: np.ndarray) -> None:
+        for i, r in zip(rows.tolist(), resid.tolist(), strict=True):
+            out[i] = NewtonResult(x[i].copy(), float(r), iterations, float(last[i]),
+                                  history[i], status=code)
+
+    for it in range(opt.max_iters + 1):
+        r = res[act]
+        bad = ~np.isfinite(r) | ~np.all(np.isfinite(x[act]), axis=1)
+        done = bad | (r <= opt.atol) | (r > opt.max_growth * np.maximum(start[act], 1.0))
+        if done.any():
+            finish(act[bad], NewtonCode.NOT_FINITE, it, r[bad])
+            ok = ~bad & (r <= opt.atol)
+            finish(act[ok], NewtonCode.SUCCESS, it, r[ok])
+            div = done & ~bad & ~ok
+            finish(act[div], NewtonCode.DIVERGED, it, r[div])
+            keep = ~done
+            act, f, jac = act[keep], f[keep], jac[keep]
+        if act.size == 0 or it == opt.max_iters:
+            break
+        dx = step(jac, -f)
+        sing = ~np.all(np.isfinite(dx), axis=1)
+        if sing.any():
+            finish(act[sing], NewtonCode.SINGULAR, it, res[act[sing]])
+            act, dx = act[~sing], dx[~sing]
+            if act.size == 0:
+                break
+        x[act] = x[act] + dx
+        last[act] = np.sqrt(np.einsum("ij,ij->i", dx.conj(), dx).real)
+        f, jac = evaluate(x[act], act)
+        f, jac = np.asarray(f), np.asarray(jac)
+        new = np.max(np.abs(f), axis=1, initial=0.0)
+        for i, v in zip(act.tolist(), new.tolist(), strict=True):
+            history[i].append(v)
+        conv = (new <= near) & (last[act] <= opt.step_tol
+                                * (1.0 + np.linalg.norm(x[act], axis=1)))
+        res[act] = new
+        w = opt.stagnation_window
+        stag = np.zeros(act.size, dtype=bool)
+        if w and it + 1 >= w:
+            before = np.array([history[i][-1 - w] for i in act.tolist()])
+            stag = ~conv & (new > 0.5 * before) & (new > opt.atol)
+        if conv.any() or stag.any():
+            good = conv & (new <= 10 * opt.atol)
+            finish(act[good], NewtonCode.SUCCESS, it + 1, new[good])
+            finish(act[conv & ~good], NewtonCode.STAGNATED, it + 1, new[conv & ~good])
+            finish(act[stag], NewtonCode.STAGNATED, it + 1, new[stag])
+            keep = ~(conv | stag)
+            act, f, jac = act[keep], f[keep], jac[keep]
+    finish(act, NewtonCode.MAX_ITERS, opt.max_iters, res[act])
+    return out

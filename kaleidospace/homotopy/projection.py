@@ -35,18 +35,22 @@ from ..moduli.configuration import Configuration
 from ..moduli.equations import KaleidocycleEquations
 from ..moduli.validation import check_finite_array, check_n
 from ..results import DETAIL, PRIVATE, Result
-from .linalg import DENSE_FALLBACK_MAX, augmented_solver
-from .newton import NewtonCode, NewtonOptions, newton
+from .linalg import DENSE_FALLBACK_MAX, augmented_solver, min_norm_steps
+from .newton import NewtonCode, NewtonOptions, newton, newton_many
 
-__all__ = ["ProjectionResult", "project", "project_configuration", "MinNormStepper",
-           "min_norm_stepper",
-           "PROJECTION_OPTIONS", "DENSE_BELOW"]
+__all__ = ["ProjectionResult", "project", "project_many", "project_configuration",
+           "MinNormStepper", "min_norm_stepper", "PROJECTION_OPTIONS", "DENSE_BELOW",
+           "BATCH_MAX_N"]
 
 #: default Newton options of a projection (a random start needs more than 30 iterations)
 PROJECTION_OPTIONS = NewtonOptions(atol=1e-13, max_iters=50)
 #: below this N the Newton steps use the dense Jacobian (measured crossover: the structured
 #: solve is as fast at N = 8 and faster from N = 10 on)
 DENSE_BELOW = 10
+#: :func:`project_many` runs its starts together (stacked dense Jacobians, batched QR) up to
+#: this N and one by one (:func:`project`, O(N) banded steps) beyond it (measured crossover
+#: of ``benchmarks/bench_extreme.py --projections``)
+BATCH_MAX_N = 24
 
 
 @dataclass
@@ -149,6 +153,52 @@ def project(eq: KaleidocycleEquations, x0: np.ndarray,
                             equations=eq, status=res.code,
                             message="" if res.success else f"Newton ended with {res.code.value}",
                             method=_method(use_dense))
+
+
+def project_many(eq: KaleidocycleEquations, x0: np.ndarray,
+                 options: NewtonOptions | None = None, *,
+                 c: np.ndarray | None = None) -> list[ProjectionResult]:
+    """:func:`project` of every row of ``x0`` (K, n_unknowns): the same minimum-norm Newton
+    iteration and return codes per start (:func:`~kaleidospace.homotopy.newton.newton_many`),
+    the starts run together (one stacked evaluation and one batched QR solve per iteration,
+    :func:`~kaleidospace.homotopy.linalg.min_norm_steps`) up to :data:`BATCH_MAX_N` hinges, one
+    by one beyond. The points reached agree with K calls of :func:`project` to round-off.
+
+    ``c`` (K,): start k is projected onto the fibre at ``c[k]`` (a fixed-c ``eq``; its own c is
+    then ignored); each result's ``equations`` is the form at its c.
+    """
+    opt = options or PROJECTION_OPTIONS
+    x0 = np.asarray(x0)
+    if x0.ndim != 2 or x0.shape[1] != eq.n_unknowns:
+        raise InvalidInputError(f"starts must have shape (K, {eq.n_unknowns}), got "
+                                f"{x0.shape}")
+    eqs = [eq] * x0.shape[0]
+    if c is not None:
+        if eq.c_free:
+            raise InvalidInputError("per-start c needs a fixed-c form of the equations")
+        cs = np.asarray(c, dtype=float)
+        if cs.shape != (x0.shape[0],):
+            raise InvalidInputError(f"c must have shape ({x0.shape[0]},), got {cs.shape}")
+        eqs = [KaleidocycleEquations(eq.n, eq.orientation, c=float(v), gauge=eq.gauge)
+               for v in cs]
+    if eq.n > BATCH_MAX_N:
+        return [project(e, x, opt) for e, x in zip(eqs, x0, strict=True)]
+    cs = None if c is None else np.array([e.c for e in eqs])
+
+    def evaluate(xs: np.ndarray, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return (eq.residual(xs, c=None if cs is None else cs[idx]), eq.jacobian_dense(xs))
+
+    method = ("minimum-norm Newton / Gauss-Newton (starts batched: dense least squares by "
+              "QR, SVD near rank deficiency)")
+    out = []
+    for e, x, r in zip(eqs, x0, newton_many(evaluate, x0, opt, step=min_norm_steps),
+                       strict=True):
+        out.append(ProjectionResult(
+            x=r.x, residual=float(r.residual), distance=float(np.linalg.norm(r.x - x)),
+            iterations=int(r.iterations), history=list(r.history), equations=e,
+            status=r.code, message="" if r.success else f"Newton ended with {r.code.value}",
+            method=method))
+    return out
 
 
 def _method(dense: bool) -> str:

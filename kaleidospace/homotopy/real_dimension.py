@@ -20,7 +20,7 @@ from ..numerics.rank import GAP_MARGIN, INERTIA_RTOL, RANK_RTOL, rank_evidence
 from ..results import Result, Status
 from .kkt import multipliers, projected_hessian
 from .newton import NewtonOptions
-from .projection import project
+from .projection import project_many
 from .zariski import ZariskiDimension, fibre_point, padded_orbit_basis, zariski_dimension
 
 __all__ = ["SecondOrderEvidence", "CloudEvidence", "cloud_dimension", "CLOUD_RTOL",
@@ -176,10 +176,12 @@ def _empirical(b: np.ndarray, c: float, orientation: str, radii: tuple[float, fl
     dirs -= (dirs @ q) @ q.T
     dirs /= np.linalg.norm(dirs, axis=1)[:, None]
     clouds, failures = [], []
-    for r in radii:
+    # every perturbation at both radii projected together (project_many)
+    starts = np.concatenate([xp + r * dirs for r in radii])
+    reached = project_many(eq, starts, NEIGHBOURHOOD_OPTIONS)
+    for k in range(len(radii)):
         disp, codes = [], {}
-        for d in dirs:
-            res = project(eq, xp + r * d, NEIGHBOURHOOD_OPTIONS, dense=False)
+        for res in reached[k * samples:(k + 1) * samples]:
             if not res.success:
                 codes[res.status.value] = codes.get(res.status.value, 0) + 1
                 continue

@@ -47,7 +47,6 @@ Examples
 
 from __future__ import annotations
 
-import math
 import time
 from collections import Counter
 from dataclasses import dataclass, field
@@ -71,9 +70,10 @@ from ..numerics.hinges import normalise_rows, orbit_basis, random_hinges
 from ..results import DETAIL, Result, Status
 from .linalg import min_norm_step
 from .newton import NewtonOptions
-from .projection import project
+from .projection import project, project_many
 
-__all__ = ["FibreSample", "FibreWalk", "sample_fibre", "continue_in_c", "fibre_random_walk",
+__all__ = ["FibreSample", "FibreWalk", "sample_fibre", "continue_in_c", "continue_in_c_many",
+           "fibre_random_walk",
            "fibre_tangent", "SAMPLING_OPTIONS", "ACCEPT_TOL", "DEGENERATE_POLICIES"]
 
 #: Newton options of the projections (a random start needs more than the default 30 iterations)
@@ -122,37 +122,62 @@ def continue_in_c(hinges: np.ndarray, orientation: str, c0: float, c1: float,
     Secant predictor in c, Newton corrector on the fibre system, step 0.05 adapted (x1.5 after
     a success up to 0.2, halved after a failure down to 1e-5), a final Newton polish at c1.
     Returns (hinges at c1, their fibre residual), or (None, inf) when the continuation fails.
+    The one-start form of :func:`continue_in_c_many`.
     """
     b = np.asarray(hinges, dtype=float)
-    n = b.shape[0]
-    c, h = float(c0), 0.05
-    prev: tuple[np.ndarray, float] | None = None
+    return continue_in_c_many(b[None], orientation, np.array([float(c0)]), c1, tol,
+                              max_solves)[0]
+
+
+def continue_in_c_many(hinges: np.ndarray, orientation: str, c0: np.ndarray, c1: float,
+                       tol: float = ACCEPT_TOL, max_solves: int = 80
+                       ) -> list[tuple[np.ndarray | None, float]]:
+    """:func:`continue_in_c` of K points at once: ``hinges`` (K, N, 3) on the fibres at
+    ``c0`` (K,), all continued to ``c1``. Every start keeps its own c, step size and secant
+    (the same rules as one continuation); the corrector solves of the starts still running
+    are done together (:func:`~kaleidospace.homotopy.projection.project_many`, each start
+    on its own fibre). Returns one (hinges at c1, fibre residual) or (None, inf) per start."""
+    bs = np.array(hinges, dtype=float)
+    kk, n = bs.shape[0], bs.shape[1]
+    c = np.array(c0, dtype=float).reshape(kk)
+    c1 = float(c1)
+    h = np.full(kk, 0.05)
+    prev_b, prev_c = bs.copy(), np.full(kk, np.nan)
+    failed = np.zeros(kk, dtype=bool)
+    fibre = KaleidocycleEquations(n, orientation, c=c1)
+    corrector = NewtonOptions(atol=1e-12, max_iters=8, stagnation_window=2)
     for _ in range(max_solves):
-        if c == c1:
+        idx = np.flatnonzero(~failed & (c != c1))
+        if idx.size == 0:
             break
-        step = min(h, abs(c1 - c))
-        c_next = c1 if step == abs(c1 - c) else c + math.copysign(step, c1 - c)
-        guess = b
-        if prev is not None and prev[1] != c:
-            guess = b + (b - prev[0]) * ((c_next - c) / (c - prev[1]))
-        eq = KaleidocycleEquations(n, orientation, c=float(np.clip(c_next, -1.0, 1.0)))
-        r = project(eq, eq.join(guess), NewtonOptions(atol=1e-12, max_iters=8))
-        if r.success:
-            prev = (b, c)
-            b, c = normalise_rows(eq.split(r.x)[0]), c_next
-            h = min(1.5 * h, 0.2)
-        else:
-            h *= 0.5
-            if h < 1e-5:
-                return None, float("inf")
-    if c != c1:
-        return None, float("inf")
-    eq = KaleidocycleEquations(n, orientation, c=c1)
-    r = project(eq, eq.join(b), NewtonOptions(atol=min(tol, 1e-13), max_iters=20))
-    if not np.all(np.isfinite(r.x)):
-        return None, float("inf")
-    bb = normalise_rows(eq.split(r.x)[0])
-    return bb, float(np.max(np.abs(eq.residual(eq.join(bb)))))
+        ci, dist = c[idx], np.abs(c1 - c[idx])
+        step = np.minimum(h[idx], dist)
+        c_next = np.where(step == dist, c1, ci + np.copysign(step, c1 - ci))
+        guess = bs[idx].copy()
+        sec = np.isfinite(prev_c[idx]) & (prev_c[idx] != ci)
+        if sec.any():
+            w = (c_next[sec] - ci[sec]) / (ci[sec] - prev_c[idx][sec])
+            guess[sec] += (bs[idx][sec] - prev_b[idx][sec]) * w[:, None, None]
+        rs = project_many(fibre, guess.reshape(idx.size, -1), corrector,
+                          c=np.clip(c_next, -1.0, 1.0))
+        for j, i in enumerate(idx.tolist()):
+            if rs[j].success:
+                prev_b[i], prev_c[i] = bs[i], c[i]
+                bs[i], c[i] = normalise_rows(rs[j].x.reshape(n, 3)), c_next[j]
+                h[i] = min(1.5 * h[i], 0.2)
+            else:
+                h[i] *= 0.5
+                failed[i] = h[i] < 1e-5
+    out: list[tuple[np.ndarray | None, float]] = [(None, float("inf"))] * kk
+    done = np.flatnonzero(~failed & (c == c1))
+    if done.size:
+        polish = NewtonOptions(atol=min(tol, 1e-13), max_iters=20)
+        for i, r in zip(done.tolist(), project_many(fibre, bs[done].reshape(done.size, -1),
+                                                    polish), strict=True):
+            if np.all(np.isfinite(r.x)):
+                bb = normalise_rows(r.x.reshape(n, 3))
+                out[i] = (bb, float(np.max(np.abs(fibre.residual(fibre.join(bb))))))
+    return out
 
 
 # ---------------------------------------------------------------------------- sampling
@@ -273,20 +298,40 @@ def sample_fibre(n: int, orientation: str, c: float, samples: int,
     opt = options or SAMPLING_OPTIONS
     gen = seed if isinstance(seed, np.random.Generator) else None
     acc = _Collector(KaleidocycleEquations(n, orientation, c=c), degenerate, tol, opt)
-    for b0 in starts_given:
-        if acc.wanted() >= samples:
-            break
-        acc.project(acc.eq.join(normalise_rows(b0)), "given")
-    k = 0
-    while acc.wanted() < samples and k < max_starts:
-        rng = gen if gen is not None else np.random.default_rng([int(seed), k])
-        k += 1
-        acc.project(random_hinges(n, rng).ravel(), "random")
-    for j in range(continuation_starts):
-        if acc.wanted() >= samples:
-            break
-        acc.continued(gen if gen is not None else np.random.default_rng([int(seed), 1, j]))
+    # the starts of each source run in batches (project_many); a Generator seed is drawn from
+    # in order, so its starts run one at a time (the draws then match the sequential order)
+    one = gen is not None
+    for k0, k1 in _chunks(acc, samples, len(starts_given), one):
+        acc.projected([acc.eq.join(normalise_rows(b0)) for b0 in starts_given[k0:k1]],
+                      "given", samples)
+    if abs(c) == 1.0 and degenerate != "count":
+        # |<b_n, b_{n+1}>| = 1 forces b_{n+1} = c b_n (Cauchy-Schwarz): the fibre is the one
+        # degenerate point b_n = c^n b_0 (when c^N = s) or empty, so no start can give a
+        # generic point; random and continuation starts would only approach that point
+        max_starts = continuation_starts = 0
+        acc.notes.append("at |c| = 1 every point of the fibre is degenerate (b_{n+1} = c b_n): "
+                         "no generic point exists; random and continuation starts not run")
+    for k0, k1 in _chunks(acc, samples, max_starts, one):
+        acc.projected([random_hinges(n, gen if one else np.random.default_rng([int(seed), k]))
+                       .ravel() for k in range(k0, k1)], "random", samples)
+    for k0, k1 in _chunks(acc, samples, continuation_starts, one):
+        acc.continued([gen if one else np.random.default_rng([int(seed), 1, j])
+                       for j in range(k0, k1)], samples)
     return acc.result(samples, _seed_value(seed), time.perf_counter() - t0)
+
+
+def _chunks(acc: _Collector, samples: int, total: int, one_by_one: bool):
+    """The ranges [k0, k1) of a source's ``total`` starts to run together: as many starts as
+    points are still wanted, all the remaining ones after a batch that found none (an empty
+    fibre costs two batches), or one at a time; stops when ``samples`` points are wanted."""
+    k, barren = 0, False
+    while k < total and acc.wanted() < samples:
+        size = 1 if one_by_one else (total - k if barren else samples - acc.wanted())
+        before = acc.wanted()
+        k1 = min(total, k + size)
+        yield k, k1
+        barren = acc.wanted() == before
+        k = k1
 
 
 class _Collector:
@@ -299,6 +344,7 @@ class _Collector:
         self.failures: Counter[str] = Counter()
         self.best_failed = float("inf")
         self.starts = 0
+        self.notes: list[str] = []
 
     def wanted(self) -> int:
         """Points that count towards ``samples``."""
@@ -321,31 +367,49 @@ class _Collector:
             return
         self.found.append((cfg, residual, flags.degenerate, flags.stratum, source, iterations))
 
-    def project(self, x0: np.ndarray, source: str) -> None:
-        """Project a start onto the fibre and consider the point reached."""
-        self.starts += 1
+    def projected(self, x0s: list[np.ndarray], source: str, samples: int) -> None:
+        """Project starts onto the fibre together and consider the points reached in order,
+        up to the point where ``samples`` are wanted (the later starts count as not run)."""
         eq = self.eq
-        r = project(eq, x0, self.options)
-        if not np.all(np.isfinite(r.x)):
-            self.consider(None, float("inf"), r.status.value, source, r.iterations)
-            return
-        b = normalise_rows(eq.split(r.x)[0])
-        self.consider(b, float(np.max(np.abs(eq.residual(eq.join(b))))), r.status.value,
-                      source, r.iterations)
+        cands = []
+        for r in project_many(eq, np.array(x0s), self.options):
+            if not np.all(np.isfinite(r.x)):
+                cands.append((None, float("inf"), r.status.value, source, r.iterations))
+                continue
+            b = normalise_rows(eq.split(r.x)[0])
+            cands.append((b, float(np.max(np.abs(eq.residual(eq.join(b))))), r.status.value,
+                          source, r.iterations))
+        self._consider_in_order(cands, samples)
 
-    def continued(self, rng: np.random.Generator) -> None:
-        """A random point of M_N continued in c to the fibre."""
-        self.starts += 1
-        free = KaleidocycleEquations(self.eq.n, self.eq.orientation)
-        r = project(free, free.join(random_hinges(self.eq.n, rng)),
-                    NewtonOptions(atol=1e-12, max_iters=40))
-        bm, cm = free.split(r.x)
-        if not r.success or not -1.0 <= float(cm) <= 1.0:
-            self.consider(None, float("inf"), f"m_n_{r.status.value}", "continuation", 0)
-            return
-        b, res = continue_in_c(normalise_rows(bm), self.eq.orientation, float(cm), self.eq.c,
-                               self.tol)
-        self.consider(b, res, "continuation_failed", "continuation", 0)
+    def continued(self, rngs: list[np.random.Generator], samples: int) -> None:
+        """Random points of M_N (one per generator) continued in c to the fibre together."""
+        n, orientation = self.eq.n, self.eq.orientation
+        free = KaleidocycleEquations(n, orientation)
+        starts = np.array([free.join(random_hinges(n, rng)) for rng in rngs])
+        cands: list = [None] * len(rngs)
+        todo, bms, cms = [], [], []
+        for j, r in enumerate(project_many(free, starts, NewtonOptions(atol=1e-12,
+                                                                       max_iters=40))):
+            bm, cm = free.split(r.x)
+            if not r.success or not -1.0 <= float(cm) <= 1.0:
+                cands[j] = (None, float("inf"), f"m_n_{r.status.value}", "continuation", 0)
+            else:
+                todo.append(j)
+                bms.append(normalise_rows(bm))
+                cms.append(float(cm))
+        if todo:
+            reached = continue_in_c_many(np.array(bms), orientation, np.array(cms),
+                                         self.eq.c, self.tol)
+            for j, (b, res) in zip(todo, reached, strict=True):
+                cands[j] = (b, res, "continuation_failed", "continuation", 0)
+        self._consider_in_order(cands, samples)
+
+    def _consider_in_order(self, cands: list, samples: int) -> None:
+        for cand in cands:
+            if self.wanted() >= samples:
+                break
+            self.starts += 1
+            self.consider(*cand)
 
     def result(self, samples: int, seed: int | None, seconds: float) -> FibreSample:
         keep = self.degenerate == "keep"
@@ -361,9 +425,11 @@ class _Collector:
             message = f"only {got} of {samples} requested points in {self.starts} starts"
         else:
             status, message = Status.SUCCESS, ""
+        if status is not Status.SUCCESS and self.notes:
+            message += "".join(f"; {note}" for note in self.notes)
         ndeg = sum(f[2] for f in found)
         notes = ([f"{ndeg} point(s) are degenerate (see kaleidospace.moduli.degeneracy)"]
-                 if ndeg else [])
+                 if ndeg else []) + self.notes
         eq = self.eq
         return FibreSample(n=eq.n, orientation=eq.orientation, c=eq.c, requested=samples,
                            configurations=[f[0] for f in found],

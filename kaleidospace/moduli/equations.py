@@ -135,18 +135,25 @@ class KaleidocycleEquations:
 
     def _split_view(self, x: np.ndarray) -> tuple[np.ndarray, object]:
         """:meth:`split` without the copy where the form allows it (full form, float or
-        complex x: b is a view of x); for the evaluators, which do not write into it."""
+        complex x: b is a view of x); for the evaluators, which do not write into it.
+
+        A stack ``x`` of shape (K, n_unknowns) (float or complex) gives b (K, N, 3) and c of
+        shape (K,) (c free) or the form's c."""
         x = np.asarray(x)
-        if x.dtype.kind not in "fc" or x.shape != (self.n_unknowns,):
+        if (x.dtype.kind not in "fc" or x.ndim not in (1, 2)
+                or x.shape[-1] != self.n_unknowns):
             return self.split(x)
+        lead = x.shape[:-1]
         if self.gauge:  # one gather from (x, 0, 1, c) instead of building the full vector
-            ext = np.concatenate([x, _ZERO_ONE, [self.c if self.c is not None else 0.0]])
-            b = ext[_gauge_gather(self.n, self.c_free)]
-            return b.reshape(self.n, 3), (x[-1] if self.c_free else self.c)
+            tail = np.broadcast_to(np.array([0.0, 1.0, self.c if self.c is not None else 0.0]),
+                                   (*lead, 3))
+            ext = np.concatenate([x, tail], axis=-1)
+            b = ext[..., _gauge_gather(self.n, self.c_free)]
+            return b.reshape(*lead, self.n, 3), (x[..., -1] if self.c_free else self.c)
         if self.c_free:
-            b, c = x[:-1].reshape(self.n, 3), x[-1]
+            b, c = x[..., :-1].reshape(*lead, self.n, 3), x[..., -1]
         else:
-            b, c = x.reshape(self.n, 3), self.c
+            b, c = x.reshape(*lead, self.n, 3), self.c
         return b, c
 
     def join(self, b: np.ndarray, c: object = None) -> np.ndarray:
@@ -168,28 +175,39 @@ class KaleidocycleEquations:
         return np.einsum("ij,ij->i", b, successors(b, self.sign))
 
     # ----------------------------------------------------------------- residual
-    def residual(self, x: np.ndarray) -> np.ndarray:
-        """The residual vector, O(N) work."""
-        b, c = self._split_view(x)
+    def residual(self, x: np.ndarray, c: np.ndarray | None = None) -> np.ndarray:
+        """The residual vector, O(N) work.
+
+        ``x`` may be a stack (K, n_unknowns) of points (float or complex): the residuals
+        (K, n_equations), one vectorised pass. ``c`` (K,) evaluates each point of a stack on
+        its own fibre (fixed-c forms only; default the form's c)."""
+        b, cc = self._split_view(x)
+        if c is not None:
+            if self.c_free:
+                raise ValueError("per-point c needs a fixed-c form")
+            cc = np.asarray(c)
         if b.dtype == object:
             nxt = successors(b, self.sign)
-        else:
-            nxt = np.concatenate([b[1:], self.sign * b[:1]])
-        norm = np.einsum("ij,ij->i", b, b) - 1.0
-        dot = np.einsum("ij,ij->i", b, nxt) - c
-        # the cross products first, then the sum: each term has size sin(tau), so the rounding
-        # error is ~ N u sin(tau); the antisymmetric part of M = sum_n b_{n+1} b_n^T (entries
-        # of size up to N) has an error ~ N u instead (2.6e-13 against 1.2e-15 at N = 2000)
-        if b.dtype == object:
+            norm = np.einsum("ij,ij->i", b, b) - 1.0
+            dot = np.einsum("ij,ij->i", b, nxt) - cc
             closure = np.cross(nxt, b).sum(axis=0)
-        else:  # np.cross, without its axis shuffling (a third of a small Newton step)
-            nb0, nb1, nb2 = nxt[:, 0], nxt[:, 1], nxt[:, 2]
-            b0, b1, b2 = b[:, 0], b[:, 1], b[:, 2]
-            closure = np.array([(nb1 * b2 - nb2 * b1).sum(), (nb2 * b0 - nb0 * b2).sum(),
-                                (nb0 * b1 - nb1 * b0).sum()])
+        else:
+            nxt = np.concatenate([b[..., 1:, :], self.sign * b[..., :1, :]], axis=-2)
+            norm = np.einsum("...ij,...ij->...i", b, b) - 1.0
+            dot = np.einsum("...ij,...ij->...i", b, nxt) - np.asarray(cc)[..., None]
+            # the cross products first, then the sum: each term has size sin(tau), so the
+            # rounding error is ~ N u sin(tau); the antisymmetric part of M = sum_n b_{n+1}
+            # b_n^T (entries of size up to N) has an error ~ N u instead (2.6e-13 against
+            # 1.2e-15 at N = 2000). np.cross without its axis shuffling (a third of a small
+            # Newton step)
+            nb0, nb1, nb2 = nxt[..., 0], nxt[..., 1], nxt[..., 2]
+            b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+            closure = np.stack([(nb1 * b2 - nb2 * b1).sum(axis=-1),
+                                (nb2 * b0 - nb0 * b2).sum(axis=-1),
+                                (nb0 * b1 - nb1 * b0).sum(axis=-1)], axis=-1)
         if self.gauge:
-            norm = norm[1:]
-        return np.concatenate([norm, dot, closure])
+            norm = norm[..., 1:]
+        return np.concatenate([norm, dot, closure], axis=-1)
 
     # ----------------------------------------------------------------- Jacobian
     def _full_jacobian_coo(self, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -248,11 +266,13 @@ class KaleidocycleEquations:
         """
         b, _ = self._split_view(x)
         s = self.sign
-        ext = np.concatenate([s * b[-1:], b, s * b[:1]])
-        d = ext[2:] - ext[:-2]
-        src = np.concatenate([(2.0 * b).ravel(), ext.ravel(), d.ravel(), (-d).ravel(),
-                              _MINUS_ONE_ZERO])
-        return src[_jacobian_source_map(self.n, s, self.c_free, self.gauge)]
+        lead = b.shape[:-2]
+        ext = np.concatenate([s * b[..., -1:, :], b, s * b[..., :1, :]], axis=-2)
+        d = ext[..., 2:, :] - ext[..., :-2, :]
+        src = np.concatenate([(2.0 * b).reshape(*lead, -1), ext.reshape(*lead, -1),
+                              d.reshape(*lead, -1), (-d).reshape(*lead, -1),
+                              np.broadcast_to(_MINUS_ONE_ZERO, (*lead, 2))], axis=-1)
+        return src[..., _jacobian_source_map(self.n, s, self.c_free, self.gauge)]
 
     def jacobian(self, x: np.ndarray) -> sp.csr_matrix:
         """Analytic Jacobian as a sparse CSR matrix with O(N) nonzeros (fixed pattern)."""
@@ -273,11 +293,12 @@ class KaleidocycleEquations:
         return sites[1:] if self.gauge else sites
 
     def jacobian_dense(self, x: np.ndarray) -> np.ndarray:
-        """The Jacobian as a dense array (for small N and for checks)."""
+        """The Jacobian as a dense array (for small N and for checks); a stack x (K,
+        n_unknowns) gives the stack of Jacobians (K, n_equations, n_unknowns)."""
         vals = self.jacobian_values(x)
-        out = np.zeros((self.n_equations, self.n_unknowns), dtype=vals.dtype)
+        out = np.zeros((*vals.shape[:-1], self.n_equations, self.n_unknowns), dtype=vals.dtype)
         rows, cols = self.jacobian_pattern
-        out[rows, cols] = vals
+        out[..., rows, cols] = vals
         return out
 
     def c_column(self) -> np.ndarray:
@@ -294,7 +315,6 @@ class KaleidocycleEquations:
 
 
 _MINUS_ONE_ZERO = np.array([-1.0, 0.0])
-_ZERO_ONE = np.array([0.0, 1.0])
 
 
 @lru_cache(maxsize=256)

@@ -31,6 +31,7 @@ False
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 from collections import Counter
 from collections.abc import Iterable, Sequence
@@ -51,7 +52,7 @@ from ...moduli.validation import (
 )
 from ...results import Result, Status, StatusCode
 from ..store import ResultStore
-from ..sweep import SweepItem, run_sweep
+from ..sweep import SweepItem, run_sweep, shared_pool
 from .critical import (
     CriticalValue,
     CriticalValuesResult,
@@ -393,6 +394,19 @@ def fibre_dimension_table(ns: Iterable[int], c_grid: int | Sequence[float] = 21,
     grid = c_values(c_grid)
     common = {"seed": seed, "workers": workers, "scheduler": scheduler, "store": store,
               "progress": progress}
+    with contextlib.ExitStack() as pool:
+        if scheduler is None:      # the three sweeps on one local pool
+            pool.enter_context(shared_pool(workers))
+        return _table_sweeps(ns, orientations, grid, starts, samples, offset, include_extremes,
+                             critical_starts, critical, common, seed,
+                             grid if not isinstance(c_grid, int) else int(c_grid))
+
+
+def _table_sweeps(ns: list[int], orientations: list[str], grid: list[float], starts: int,
+                  samples: int, offset: float, include_extremes: bool,
+                  critical_starts: int | None, critical: Sequence[CriticalValuesResult] | None,
+                  common: dict, seed: int, grid_param: Any) -> FibreTable:
+    """The extremes, critical values and fibre rows of :func:`fibre_dimension_table`."""
     extremes, elapsed, notes = (_extremes(ns, orientations, common) if include_extremes
                                 else ({}, 0.0, []))
     crit, crit_elapsed, crit_notes = _critical(ns, orientations, critical_starts, critical,
@@ -419,7 +433,7 @@ def fibre_dimension_table(ns: Iterable[int], c_grid: int | Sequence[float] = 21,
     errors = {f"{it.n}:{it.orientation}:{it.c!r}": sw.errors[i]
               for i, (it, _) in enumerate(labelled) if i in sw.errors}
     rows.sort(key=lambda r: (r.n, r.orientation, r.c))
-    params = {"ns": ns, "c_grid": grid if not isinstance(c_grid, int) else int(c_grid),
+    params = {"ns": ns, "c_grid": grid_param,
               "orientations": orientations, "starts": starts, "samples": samples,
               "include_extremes": include_extremes, "offset": offset,
               "feasibility_tol": FEASIBILITY_TOL, "critical_starts": critical_starts,
