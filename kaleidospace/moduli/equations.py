@@ -140,21 +140,27 @@ class KaleidocycleEquations:
         A stack ``x`` of shape (K, n_unknowns) (float or complex) gives b (K, N, 3) and c of
         shape (K,) (c free) or the form's c."""
         x = np.asarray(x)
-        if (x.dtype.kind not in "fc" or x.ndim not in (1, 2)
-                or x.shape[-1] != self.n_unknowns):
+        if x.dtype.kind not in "fc" or x.shape[-1:] != (self.n_unknowns,):
             return self.split(x)
-        lead = x.shape[:-1]
-        if self.gauge:  # one gather from (x, 0, 1, c) instead of building the full vector
-            tail = np.broadcast_to(np.array([0.0, 1.0, self.c if self.c is not None else 0.0]),
-                                   (*lead, 3))
-            ext = np.concatenate([x, tail], axis=-1)
-            b = ext[..., _gauge_gather(self.n, self.c_free)]
-            return b.reshape(*lead, self.n, 3), (x[..., -1] if self.c_free else self.c)
+        if x.ndim == 1:     # one point (the Newton loops)
+            if self.gauge:  # one gather from (x, 0, 1, c) instead of building the full vector
+                ext = np.concatenate([x, _ZERO_ONE, [self.c if self.c is not None else 0.0]])
+                b = ext[_gauge_gather(self.n, self.c_free)]
+                return b.reshape(self.n, 3), (x[-1] if self.c_free else self.c)
+            if self.c_free:
+                return x[:-1].reshape(self.n, 3), x[-1]
+            return x.reshape(self.n, 3), self.c
+        if x.ndim != 2:
+            return self.split(x)
+        k = x.shape[0]
+        if self.gauge:
+            tail = np.array([0.0, 1.0, self.c if self.c is not None else 0.0])
+            ext = np.concatenate([x, np.broadcast_to(tail, (k, 3))], axis=-1)
+            b = ext[:, _gauge_gather(self.n, self.c_free)]
+            return b.reshape(k, self.n, 3), (x[:, -1] if self.c_free else self.c)
         if self.c_free:
-            b, c = x[..., :-1].reshape(*lead, self.n, 3), x[..., -1]
-        else:
-            b, c = x.reshape(*lead, self.n, 3), self.c
-        return b, c
+            return x[:, :-1].reshape(k, self.n, 3), x[:, -1]
+        return x.reshape(k, self.n, 3), self.c
 
     def join(self, b: np.ndarray, c: object = None) -> np.ndarray:
         """Unknown vector of this form from hinges ``b`` (N, 3) and ``c``.
@@ -202,9 +208,9 @@ class KaleidocycleEquations:
             # Newton step)
             nb0, nb1, nb2 = nxt[..., 0], nxt[..., 1], nxt[..., 2]
             b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-            closure = np.stack([(nb1 * b2 - nb2 * b1).sum(axis=-1),
-                                (nb2 * b0 - nb0 * b2).sum(axis=-1),
-                                (nb0 * b1 - nb1 * b0).sum(axis=-1)], axis=-1)
+            parts = [(nb1 * b2 - nb2 * b1).sum(axis=-1), (nb2 * b0 - nb0 * b2).sum(axis=-1),
+                     (nb0 * b1 - nb1 * b0).sum(axis=-1)]
+            closure = np.stack(parts, axis=-1) if b.ndim > 2 else np.array(parts)
         if self.gauge:
             norm = norm[..., 1:]
         return np.concatenate([norm, dot, closure], axis=-1)
@@ -266,13 +272,20 @@ class KaleidocycleEquations:
         """
         b, _ = self._split_view(x)
         s = self.sign
+        smap = _jacobian_source_map(self.n, s, self.c_free, self.gauge)
+        if b.ndim == 2:     # one point (the Newton loops: no leading-axis bookkeeping)
+            ext = np.concatenate([s * b[-1:], b, s * b[:1]])
+            d = ext[2:] - ext[:-2]
+            src = np.concatenate([(2.0 * b).ravel(), ext.ravel(), d.ravel(), (-d).ravel(),
+                                  _MINUS_ONE_ZERO])
+            return src[smap]
         lead = b.shape[:-2]
         ext = np.concatenate([s * b[..., -1:, :], b, s * b[..., :1, :]], axis=-2)
         d = ext[..., 2:, :] - ext[..., :-2, :]
         src = np.concatenate([(2.0 * b).reshape(*lead, -1), ext.reshape(*lead, -1),
                               d.reshape(*lead, -1), (-d).reshape(*lead, -1),
                               np.broadcast_to(_MINUS_ONE_ZERO, (*lead, 2))], axis=-1)
-        return src[..., _jacobian_source_map(self.n, s, self.c_free, self.gauge)]
+        return src[..., smap]
 
     def jacobian(self, x: np.ndarray) -> sp.csr_matrix:
         """Analytic Jacobian as a sparse CSR matrix with O(N) nonzeros (fixed pattern)."""
@@ -315,6 +328,7 @@ class KaleidocycleEquations:
 
 
 _MINUS_ONE_ZERO = np.array([-1.0, 0.0])
+_ZERO_ONE = np.array([0.0, 1.0])
 
 
 @lru_cache(maxsize=256)
