@@ -11,7 +11,12 @@ from .errors import (
                      InvalidInputError,
                      KaleidospaceError,
 )
-from .moduli import Configuration, KaleidocycleEquations, KaleidocycleSystem
+from .moduli import Configuration, KaleidocycleEquations
+from .numerics.lazy import lazy_attributes
+
+# the symbolic system (sympy) is imported on first use
+__getattr__, __dir__ = lazy_attributes(__name__, {"KaleidocycleSystem": ".moduli.system"},
+                                       globals())
 
 __version__ = "0.1.0"
 

@@ -8,6 +8,7 @@ One concept per module (after HomotopyContinuation.jl): :mod:`.newton` (correcto
 :mod:`.extreme`, :mod:`.images`, :mod:`.mobility` (general linkages).
 """
 
+from ..numerics.lazy import lazy_attributes
 from .dimension import (
                         complex_local_dimension,
                         local_dimensions,
@@ -16,13 +17,16 @@ from .dimension import (
 )
 from .extreme import ExtremeResult, extreme_value, refine_extreme
 from .images import image_interval, involution_check, limit_of_n_arccos
-from .mobility import mobility, solve_state
 from .newton import NewtonCode, NewtonOptions, NewtonResult, newton
 from .projection import ProjectionResult, project, project_configuration
 from .sampling import fibre_random_walk, sample_fibre
 from .tracing import TraceResult, trace_curve
-from .tracker import PathResult, ReturnCode, TrackerOptions, solve_total_degree, track
-from .witness import WitnessSet, witness_set
+
+# general linkages (sympy, networkx) and the complex homotopy machinery (sympy) on first use
+__getattr__, __dir__ = lazy_attributes(__name__, {
+    "mobility": ".mobility", "solve_state": ".mobility", "PathResult": ".tracker",
+    "ReturnCode": ".tracker", "TrackerOptions": ".tracker", "solve_total_degree": ".tracker",
+    "track": ".tracker", "WitnessSet": ".witness", "witness_set": ".witness"}, globals())
 
 __all__ = [
     "NewtonCode", "NewtonOptions", "NewtonResult", "newton", "ExtremeResult",

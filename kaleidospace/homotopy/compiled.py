@@ -37,7 +37,6 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 import scipy.sparse as sp
-import sympy
 
 from ..errors import InvalidInputError
 
@@ -168,6 +167,8 @@ def compile_polynomials(expressions: Sequence, variables: Sequence) -> CompiledP
     InvalidInputError
         If an expression is not a polynomial in the variables with numeric coefficients.
     """
+    import sympy  # (here: importing sympy costs ~0.7 s, most users never compile)
+
     variables = list(variables)
     n = len(variables)
     if n == 0:

@@ -31,7 +31,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-import sympy
 
 from ..errors import InvalidInputError
 from .compiled import (
@@ -166,6 +165,8 @@ class PolynomialSystem:
     def from_sympy(cls, expressions: list, variables: list, name: str = "sympy system"
                    ) -> PolynomialSystem:
         """From sympy expressions (= 0) in ``variables``, lambdified for complex numpy input."""
+        import sympy  # (imported here: ~0.7 s, not needed by the numeric systems)
+
         exprs = [sympy.expand(sympy.sympify(e)) for e in expressions]
         variables = list(variables)
         if not variables:
