@@ -76,7 +76,7 @@ __all__ = [
     "Frame", "CurveReconstruction", "FrameRoundTrip", "rotation_1", "rotation_3",
     "frame_transport", "tangents", "frame_from_hinges", "frame_from_curve",
     "frame_angles", "reconstruct_curve", "frame_round_trip", "hinge_frame_sign",
-    "ROUND_TRIP_TOL",
+    "HingeFrameKernel", "ROUND_TRIP_TOL",
 ]
 
 #: a round trip of :func:`frame_round_trip` succeeds when its errors are below this
@@ -173,6 +173,14 @@ class Frame:
         return float(max(e1, e2))
 
 
+def _reduce_curvature(kappa: np.ndarray) -> np.ndarray:
+    r"""``atan2`` values reduced in place to :math:`[-\pi, \pi)`: it returns :math:`\pi`, not
+    :math:`-\pi`, for a curvature angle of :math:`\pm\pi` (def:angle)."""
+    if kappa.size and not kappa[kappa.argmax()] < np.pi:  # rare: test before masking
+        np.subtract(kappa, 2 * np.pi, out=kappa, where=kappa >= np.pi)
+    return kappa
+
+
 def frame_angles(tangent: np.ndarray, normal: np.ndarray, binormal: np.ndarray,
                  sign: int) -> tuple[np.ndarray, np.ndarray]:
     r"""Signed curvature angles :math:`\kappa_n \in [-\pi, \pi)` and torsion angles
@@ -181,23 +189,150 @@ def frame_angles(tangent: np.ndarray, normal: np.ndarray, binormal: np.ndarray,
     :math:`\kappa_n = \operatorname{atan2}(-\langle T_{n-1}, \widetilde N_n\rangle,
     \langle T_{n-1}, T_n\rangle)`, :math:`\nu_n = \operatorname{atan2}(\langle b_n,
     \widetilde N_{n-1}\rangle, \langle b_n, b_{n-1}\rangle)`, n = 0..N-1, with
-    :math:`\Phi_{-1} = \Phi_{N-1} D_s`. Vectorised, O(N).
+    :math:`\Phi_{-1} = \Phi_{N-1} D_s`. Vectorised, O(N). (For the frame of hinges,
+    :class:`HingeFrameKernel` computes the same :math:`\kappa` without the general frame.)
     """
     t_prev = predecessors(tangent, 1)
     n_prev = predecessors(normal, sign)
     b_prev = predecessors(binormal, sign)
-    kappa = np.arctan2(-np.einsum("ij,ij->i", t_prev, normal),
-                       np.einsum("ij,ij->i", t_prev, tangent))
-    kappa = np.where(kappa >= np.pi, kappa - 2 * np.pi, kappa)
+    kappa = _reduce_curvature(np.arctan2(-np.einsum("ij,ij->i", t_prev, normal),
+                                         np.einsum("ij,ij->i", t_prev, tangent)))
     sin_nu = np.einsum("ij,ij->i", binormal, n_prev)
     # the sign rule makes sin(nu) >= 0; only round-off can make it negative
     nu = np.arctan2(np.maximum(sin_nu, 0.0), np.einsum("ij,ij->i", binormal, b_prev))
     return kappa, nu
 
 
+class HingeFrameKernel:
+    r"""The hinge-convention frame (:func:`frame_from_hinges`) of N hinges in a lean form:
+    :math:`T_n = b_{n+1} \times b_n / |b_{n+1} \times b_n|` (eqn:Darboux_form),
+    :math:`\widetilde N_n = b_n \times T_n` and :math:`\kappa_n` (def:angle), n = 0..N-1,
+    with :math:`b_N = s\, b_0` (the successor rule of :mod:`kaleidospace.numerics.hinges`) and
+    :math:`T_{-1} = T_{N-1}`.
+
+    The one implementation of these formulas for hinges: :func:`tangents`,
+    :func:`frame_from_hinges` and the flows' right-hand side
+    (:class:`~kaleidospace.analysis.flows.integrator.FlowField`) use it. It is built for many
+    calls at one (N, s) (an ODE right-hand side): every vector is stored by components, each
+    component a row of length M = N + 1 of one flat buffer allocated once, rows x, y, z, x, y.
+    A shift of the components by one is then an offset of M and a shift of n by one an offset
+    of 1, so each cross product, written out by components, is two products of contiguous
+    slices: no ``np.cross``, ``np.roll`` or ``einsum``, and no (3, N) intermediate allocated
+    per call. The three-term sums are one small matrix product each. The values
+    are those of the general formulas (``np.cross``, :func:`frame_angles`) up to round-off in
+    the order of the three-term sums.
+
+    :meth:`tangents` and :meth:`frame` return **padded** (3, N + 1) arrays: row i holds
+    component i, columns 0..N-1 the values for n = 0..N-1, column N is padding (finite,
+    meaningless). They are views of the kernel's buffers, overwritten by the next call; one
+    kernel serves one caller at a time (not thread-safe).
+
+    Parameters
+    ----------
+    n : int
+        Number of hinges.
+    sign : {1, -1}
+        Orientation :math:`s` (:math:`b_N = s\, b_0`).
+
+    Examples
+    --------
+    >>> t = 2 * np.pi * np.arange(7) / 7
+    >>> b = np.stack([0.6 * np.cos(t), 0.6 * np.sin(t), np.full(7, 0.8)], axis=1)
+    >>> tan, nrm, kappa = HingeFrameKernel(7, 1).frame(b)
+    >>> fr = frame_from_hinges(b, "oriented")
+    >>> bool(np.allclose(tan[:, :7].T, fr.tangent) and np.allclose(nrm[:, :7].T, fr.normal))
+    True
+    >>> bool(np.allclose(kappa, fr.curvature_angle))
+    True
+    """
+
+    def __init__(self, n: int, sign: int) -> None:
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+            raise InvalidInputError(f"n must be a positive integer, got {n!r}")
+        if sign not in (1, -1):
+            raise InvalidInputError(f"the orientation sign must be +1 or -1, got {sign!r}")
+        self.n, self.sign = n, s = int(n), int(sign)
+        m = self._m = n + 1
+        # flat buffers of five rows of length M (+ one element read by the last slice):
+        # b: columns b_0..b_N; t: columns T_{-1}, T_0..T_{N-1}
+        b = self._b = np.zeros(5 * m + 1)
+        t = self._t = np.zeros(5 * m + 1)
+        self._cross = np.zeros(3 * m)
+        self._normal = np.zeros(3 * m)
+        self._tmp = np.zeros(3 * m)
+        self._ones, self._minus_ones = np.ones(3), -np.ones(3)
+        self._norms = np.zeros(m)
+        grid = b[: 3 * m].reshape(3, m)
+        self._b_head, self._b_wrap = grid[:, :n], grid[:, n]
+        self._b_xy, self._b_xy_again = b[: 2 * m], b[3 * m: 5 * m]
+        # at flat index i M + n (i = 0, 1, 2): _b_1 holds component i + 1 (mod 3) of b_n,
+        # _b_2 component i + 2; _b_next1, _b_next2 the same of b_{n+1}; likewise _tan_1, _tan_2
+        # of T_n and _t_prev component i of T_{n-1}
+        self._b_1, self._b_2 = b[m: 4 * m], b[2 * m: 5 * m]
+        self._b_next1, self._b_next2 = b[m + 1: 4 * m + 1], b[2 * m + 1: 5 * m + 1]
+        t_grid = t[: 3 * m].reshape(3, m)
+        self._tan_flat = t[1: 3 * m + 1]
+        self._tan = self._tan_flat.reshape(3, m)
+        self._t_first, self._t_last = t_grid[:, 0], t_grid[:, n]
+        self._t_xy, self._t_xy_again = t[: 2 * m], t[3 * m: 5 * m]
+        self._t_prev = t[: 3 * m]
+        self._tan_1, self._tan_2 = t[m + 1: 4 * m + 1], t[2 * m + 1: 5 * m + 1]
+        self._wrap_sign = float(s)
+
+    def tangents(self, hinges: np.ndarray) -> np.ndarray:
+        r""":math:`T_0..T_{N-1}` of (N, 3) hinges, padded (3, N + 1) (class docstring).
+
+        Raises
+        ------
+        InvalidInputError
+            If some :math:`b_{n+1} \times b_n` vanishes (norm below
+            :data:`~kaleidospace.moduli.curve.DEGENERATE_CROSS_TOL`).
+        """
+        b = np.asarray(hinges, dtype=float)
+        np.copyto(self._b_head, b.T)
+        np.multiply(b[0], self._wrap_sign, out=self._b_wrap)  # b_N = s b_0
+        np.copyto(self._b_xy_again, self._b_xy)
+        cr, tmp, norms, m = self._cross, self._tmp, self._norms, self._m
+        np.multiply(self._b_next1, self._b_2, out=cr)  # b_{n+1} x b_n, by components
+        np.multiply(self._b_next2, self._b_1, out=tmp)
+        np.subtract(cr, tmp, out=cr)
+        np.multiply(cr, cr, out=tmp)
+        np.sqrt(np.dot(self._ones, tmp.reshape(3, m), out=norms), out=norms)
+        norms[-1] = 1.0  # the padding column: no 0 / 0
+        valid = norms[: self.n]
+        # argmin finds a NaN first; as in the general formula only a finite norm below the
+        # bound raises, a NaN one does not
+        k = int(valid.argmin())
+        if not valid[k] >= DEGENERATE_CROSS_TOL and np.any(valid < DEGENERATE_CROSS_TOL):
+            raise InvalidInputError(f"the tangent T_{k} is undefined: b_{k + 1} x b_{k} = 0")
+        np.divide(cr.reshape(3, m), norms, out=self._tan)
+        return self._tan
+
+    def frame(self, hinges: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        r"""``(T, N, kappa)``: :math:`T_n` and :math:`\widetilde N_n = b_n \times T_n`, padded
+        (3, N + 1) (class docstring), and :math:`\kappa_n \in [-\pi, \pi)`, a new (N,) array,
+        of (N, 3) hinges. Raises :class:`InvalidInputError` as :meth:`tangents`."""
+        tan = self.tangents(hinges)
+        m = self._m
+        np.copyto(self._t_first, self._t_last)  # T_{-1} = T_{N-1}
+        np.copyto(self._t_xy_again, self._t_xy)
+        nrm, tmp = self._normal, self._tmp
+        np.multiply(self._b_1, self._tan_2, out=nrm)  # b_n x T_n, by components
+        np.multiply(self._b_2, self._tan_1, out=tmp)
+        np.subtract(nrm, tmp, out=nrm)
+        t_prev = self._t_prev
+        np.multiply(t_prev, nrm, out=tmp)
+        minus_sin = np.dot(self._minus_ones, tmp.reshape(3, m))[: self.n]
+        np.multiply(t_prev, self._tan_flat, out=tmp)
+        cos = np.dot(self._ones, tmp.reshape(3, m))[: self.n]
+        kappa = np.arctan2(minus_sin, cos)
+        _reduce_curvature(kappa)
+        return tan, nrm.reshape(3, m), kappa
+
+
 def tangents(hinges: np.ndarray, sign: int) -> np.ndarray:
     r"""Darboux tangents :math:`T_n = b_{n+1} \times b_n / |b_{n+1} \times b_n|`
-    (eqn:Darboux_form), n = 0..N-1, :math:`b_N = s\, b_0`.
+    (eqn:Darboux_form), n = 0..N-1, :math:`b_N = s\, b_0` (by :class:`HingeFrameKernel`).
 
     Raises
     ------
@@ -205,12 +340,8 @@ def tangents(hinges: np.ndarray, sign: int) -> np.ndarray:
         If some :math:`b_{n+1} \times b_n` vanishes.
     """
     b = np.asarray(hinges, dtype=float)
-    cr = np.cross(successors(b, sign), b)
-    norms = np.linalg.norm(cr, axis=1)
-    if np.any(norms < DEGENERATE_CROSS_TOL):
-        k = int(np.argmin(norms))
-        raise InvalidInputError(f"the tangent T_{k} is undefined: b_{k + 1} x b_{k} = 0")
-    return cr / norms[:, None]
+    n = b.shape[0]
+    return HingeFrameKernel(n, sign).tangents(b)[:, :n].T.copy()
 
 
 def hinge_frame_sign(hinges: np.ndarray, orientation: str | int) -> int:
@@ -248,8 +379,9 @@ def frame_from_hinges(hinges: np.ndarray, orientation: str | int, eps: float = 1
     b = check_hinges(hinges)
     if paper_sign:
         b = hinge_frame_sign(b, s) * b
-    t = tangents(b, s)
-    nrm = np.cross(b, t)
+    n = b.shape[0]
+    tan, nrm, _ = HingeFrameKernel(n, s).frame(b)
+    t, nrm = tan[:, :n].T.copy(), nrm[:, :n].T.copy()
     kappa, nu = frame_angles(t, nrm, b, s)
     return Frame(t, nrm, b, s, kappa, nu, np.full(b.shape[0], float(eps)), "hinges")
 

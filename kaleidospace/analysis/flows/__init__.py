@@ -1,10 +1,12 @@
 r"""The isoperimetric, torsion-preserving flows of Kaleidocycles: semi-discrete mKdV and
 semi-discrete sine-Gordon (paper, sec:isoperimetric and sec:motion_kaleidocycle).
 
-The package's one flow integrator, in three modules:
+The package's one flow integrator, in four modules:
 
-* :mod:`.integrator` -- the periodic w system, the velocities (prop1 / prop2) and the DOP853
-  integration with the drift of every invariant (:func:`integrate_flow`);
+* :mod:`.wsystem` -- the periodic w system (condition:kappa_psi1 / kappa_psi2), its closed form
+  and the gauge of its singular cases;
+* :mod:`.integrator` -- the velocities (prop1 / prop2), the right-hand side (:class:`FlowField`)
+  and the DOP853 integration with the drift of every invariant (:func:`integrate_flow`);
 * :mod:`.orbits` -- periods and returns modulo O(3) and relabellings, distances to an orbit;
 * :mod:`.comparison` -- mKdV versus sine-Gordon, the flow versus the fibre's tangent and
   versus the traced fibre.
@@ -30,6 +32,7 @@ from .integrator import (
     FlowResult,
     FlowVelocity,
     SingularDeformationError,
+    WSystem,
     check_equation,
     check_flow_tolerances,
     default_equation,
@@ -61,5 +64,5 @@ __all__ = [
     "closest_return", "orbit_period", "flow_orbit", "distance_to_orbit", "distances_to_orbit",
     "OrbitComparison",
     "FibreTangentComparison", "TraceComparison", "compare_flows", "fibre_tangent_comparison",
-    "orbit_vs_trace", "check_flow_tolerances", "RTOL_RANGE", "ATOL_RANGE",
+    "orbit_vs_trace", "check_flow_tolerances", "RTOL_RANGE", "ATOL_RANGE", "WSystem",
 ]

@@ -14,31 +14,16 @@ semi-discrete sine-Gordon (paper, sec:isoperimetric and sec:motion_kaleidocycle)
   :math:`\hat\alpha = (1 - \cos\nu)/\rho`, and (def:deformation_frame)
   :math:`\dot b_n = (\sin\nu/\rho)(\sin w_n T_n - \cos w_n \widetilde N_n)`.
 
-**Periodicity.** For a closed curve, :math:`w_{n+N} = s\, w_n` (sec:motion_kaleidocycle) and, as
-:mod:`~kaleidospace.analysis.frames` shows, :math:`\kappa_{n+N} = s\,\kappa_n`. The N equations
-n = 1..N form the linear system solved by :func:`deformation_w` in closed form (O(N)):
-
-* mKdV: :math:`w_n = (-1)^n w_0 + p_n` and :math:`(s - (-1)^N) w_0 = p_N`: **regular iff**
-  :math:`s \ne (-1)^N` (oriented with odd N — the paper's case — or anti-oriented with even N);
-  **singular** for oriented even N and anti-oriented odd N;
-* sine-Gordon: :math:`w_n = w_0 - K_n`, :math:`K_n = \sum_{k=1}^n \kappa_k`, and
-  :math:`(1 - s) w_0 = K_N`: **regular iff anti-oriented** (any N), singular when oriented.
-
-A singular system has a solution only if the solvability quantity (:math:`p_N`, resp.
-:math:`K_N = \sum\kappa`) vanishes modulo :math:`2\pi` (only :math:`\cos w, \sin w` enter the
-velocity), and then :math:`w_0` is free. With ``singular='gauge'`` the free :math:`w_0` is fixed
-so that the flow keeps the system solvable: :math:`\sum_n \sin w_n = 0` for sine-Gordon (the
-prescription of the paper's conjecture, item 3, for the oriented extreme Kaleidocycle, where
-:math:`\sum\kappa = 0`) and :math:`\sum_n (-1)^n \sin w_n = 0` for mKdV; of the two roots
-:math:`w_0` and :math:`w_0 + \pi` (opposite directions of time) the one given by ``atan2`` is
-used. Otherwise a singular system raises :class:`SingularDeformationError` (``'raise'``), or is
-returned flagged with ``w = nan`` (``'flag'``). ``'auto'`` (default) is ``'gauge'`` for the
-oriented sine-Gordon case and ``'raise'`` otherwise.
+**The w system.** :math:`w_{n+N} = s\, w_n`; the periodic linear system for w, its closed form,
+when it is singular and the gauge of a singular system live in
+:mod:`~kaleidospace.analysis.flows.wsystem` (re-exported here: :func:`deformation_w`,
+:func:`is_singular`, :class:`SingularDeformationError`, ...).
 
 **State variables.** :func:`integrate_flow` evolves the hinges :math:`b_n` by the frame ODE
 (prop1 / prop2, third column) together with the vertices :math:`\gamma_n` by
 (def:deformation_curve); :math:`T, \widetilde N, \kappa, w` are recomputed from :math:`b` at every
-right-hand-side evaluation (Darboux tangent :math:`T_n \propto b_{n+1} \times b_n`, hinge
+right-hand-side evaluation (:class:`FlowField`, a lean path with the values of
+:func:`flow_velocity`; Darboux tangent :math:`T_n \propto b_{n+1} \times b_n`, hinge
 convention of :func:`~kaleidospace.analysis.frames.frame_from_hinges`; the flow is invariant
 under :math:`b \to -b`). Nothing is re-imposed during the integration, so the drifts of the
 invariants (unit hinges, torsion c, closure, segment lengths of the evolved curve, agreement of
@@ -77,18 +62,29 @@ from ...moduli.validation import (
     check_positive_int,
     check_real,
     check_tolerance,
-    orientation_sign,
 )
-from ...numerics.hinges import dot_products, normalise_rows, predecessors, successors
+from ...numerics.hinges import dot_products, normalise_rows
 from ...results import DETAIL, Result, Status
-from ..frames import frame_angles, tangents
+from ..frames import HingeFrameKernel, frame_angles, tangents
+from .wsystem import (
+    EQUATIONS,
+    SOLVABILITY_TOL,
+    DeformationW,
+    SingularDeformationError,
+    WSystem,
+    check_equation,
+    deformation_w,
+    is_singular,
+    kappa_rate,
+    w_system_matrix,
+)
 
 __all__ = [
     "EQUATIONS", "SOLVABILITY_TOL", "SingularDeformationError", "DeformationW", "FlowVelocity",
     "FlowResult", "FlowField", "check_equation", "default_equation", "is_singular",
     "w_system_matrix", "deformation_w", "kappa_rate", "flow_velocity", "flow_configuration",
     "integrate_flow", "dense_trajectory", "check_flow_tolerances", "RTOL_RANGE", "ATOL_RANGE",
-    "MAX_SAMPLES",
+    "MAX_SAMPLES", "WSystem",
 ]
 
 #: accepted rtol of solve_ivp: below 100 machine epsilons solve_ivp silently raises it, above
@@ -111,178 +107,15 @@ def check_flow_tolerances(rtol: object, atol: object) -> tuple[float, float]:
     return (check_tolerance(rtol, "rtol", RTOL_RANGE[1], RTOL_RANGE[0]),
             check_tolerance(atol, "atol", ATOL_RANGE[1]))
 
-EQUATIONS = ("mkdv", "sine-gordon")
-_ALIASES = {"mkdv": "mkdv", "m-kdv": "mkdv", "sine-gordon": "sine-gordon", "sg": "sine-gordon",
-            "sine_gordon": "sine-gordon", "sinegordon": "sine-gordon"}
-#: a singular system is solvable when its solvability quantity is below this (mod 2 pi)
-SOLVABILITY_TOL = 1e-8
+
 #: inside the integrator (trial stages leave the solvable set at O(h^k)) a looser bound is used;
 #: the start is checked with SOLVABILITY_TOL and the drift is reported as ``solvability``
 RHS_SOLVABILITY_TOL = 1e-4
 
 
-class SingularDeformationError(InvalidInputError):
-    """The periodic linear system for w is singular (or singular and unsolvable)."""
-
-
-def check_equation(equation: object) -> str:
-    """'mkdv' or 'sine-gordon' (aliases: 'sg', 'sine_gordon', ...); raise otherwise."""
-    if isinstance(equation, str) and equation.lower() in _ALIASES:
-        return _ALIASES[equation.lower()]
-    raise InvalidInputError(f"equation must be 'mkdv' or 'sine-gordon', got {equation!r}")
-
-
 def default_equation(orientation: str) -> str:
     """The paper's flow for an orientation: mKdV (oriented), sine-Gordon (anti-oriented)."""
     return "mkdv" if check_orientation(orientation) == "oriented" else "sine-gordon"
-
-
-def is_singular(n: int, orientation: str | int, equation: str) -> bool:
-    """True when the periodic system for w is singular (see the module docstring)."""
-    s = orientation_sign(check_orientation(orientation))
-    if check_equation(equation) == "mkdv":
-        return s == (-1) ** n
-    return s == 1
-
-
-def w_system_matrix(n: int, orientation: str | int, equation: str) -> np.ndarray:
-    r"""The N x N matrix A of the periodic system A w = -(kappa_1, ..., kappa_N) for
-    :math:`w_0..w_{N-1}`: row n-1 is condition:kappa_psi2 (:math:`w_n + w_{n-1}`) or
-    condition:kappa_psi1 (:math:`w_n - w_{n-1}`), n = 1..N, with :math:`w_N = s\, w_0`.
-    :math:`\det A = \pm(s - (-1)^N)` (mKdV) or :math:`\pm(s - 1)` (sine-Gordon)."""
-    s = orientation_sign(check_orientation(orientation))
-    sgn = 1.0 if check_equation(equation) == "mkdv" else -1.0
-    a = np.zeros((n, n))
-    for k in range(1, n + 1):
-        a[k - 1, k % n] += s if k == n else 1.0
-        a[k - 1, k - 1] += sgn
-    return a
-
-
-@dataclass
-class DeformationW(Result):
-    """Solution w_0..w_{N-1} of the periodic system (see the module docstring).
-
-    ``singular``: the system is singular; ``gauge``: how the free w_0 was fixed (None when
-    regular); ``solvability``: the solvability quantity reduced mod 2 pi (0 when regular);
-    ``residual``: max violation of the N equations (mod 2 pi at the wrap for singular systems).
-    ``status``: success when w was determined, not_computed when a singular system was only
-    flagged (``singular='flag'``, w = nan).
-    """
-
-    w: np.ndarray
-    equation: str
-    sign: int
-    singular: bool
-    gauge: str | None
-    solvability: float
-    residual: float
-
-
-def _wrap(x: float) -> float:
-    return float((x + math.pi) % (2 * math.pi) - math.pi)
-
-
-def _w_residual(w: np.ndarray, kappa: np.ndarray, s: int, mkdv: bool, modulo: bool) -> float:
-    w_prev = predecessors(w, s)  # w_{n-1}, n = 0..N-1 (w_{-1} = s w_{N-1})
-    r = w + w_prev + kappa if mkdv else w - w_prev + kappa
-    # row n = 0 is the wrap equation n = N multiplied by s (kappa_N = s kappa_0, w_N = s w_0)
-    if modulo:
-        r = np.angle(np.exp(1j * r))
-    return float(np.abs(r).max())
-
-
-def deformation_w(kappa: np.ndarray, orientation: str | int, equation: str,
-                  singular: str = "auto", solvability_tol: float = SOLVABILITY_TOL
-                  ) -> DeformationW:
-    r"""Solve condition:kappa_psi2 / condition:kappa_psi1 with :math:`w_{n+N} = s\, w_n`.
-
-    Parameters
-    ----------
-    kappa : (N,) signed curvature angles :math:`\kappa_0..\kappa_{N-1}` (``Frame``), with
-        :math:`\kappa_N = s\kappa_0`.
-    orientation : {'oriented', 'anti'}
-    equation : {'mkdv', 'sine-gordon'}
-    singular : {'auto', 'raise', 'flag', 'gauge'}
-        Treatment of a singular system (module docstring).
-    solvability_tol : float
-        A singular system is solvable when its solvability quantity is below this mod 2 pi.
-
-    Raises
-    ------
-    SingularDeformationError
-        Singular with ``singular='raise'`` (or ``'auto'`` outside the oriented sine-Gordon
-        case), or singular and unsolvable with ``'gauge'``.
-    """
-    s = orientation_sign(check_orientation(orientation))
-    eqn = check_equation(equation)
-    if singular not in ("auto", "raise", "flag", "gauge"):
-        raise InvalidInputError(f"singular must be auto, raise, flag or gauge, got {singular!r}")
-    kappa = np.asarray(kappa, dtype=float)
-    n = kappa.size
-    mkdv = eqn == "mkdv"
-    kap = successors(kappa, s)  # kappa_1 .. kappa_N
-    idx = np.arange(1, n + 1)
-    if mkdv:  # p_n = (-1)^n sum_{k<=n} (-1)^(k+1) kappa_k
-        p = (-1.0) ** idx * np.cumsum((-1.0) ** (idx + 1) * kap)
-        den = s - (-1) ** n
-        base = lambda w0: np.concatenate([[w0], (-1.0) ** idx[:-1] * w0 + p[:-1]])  # noqa: E731
-    else:  # K_n = sum_{k<=n} kappa_k
-        p = -np.cumsum(kap)
-        den = s - 1
-        base = lambda w0: np.concatenate([[w0], w0 + p[:-1]])  # noqa: E731
-    if den != 0:
-        w = base(p[-1] / den)
-        return DeformationW(w, eqn, s, False, None, 0.0, _w_residual(w, kappa, s, mkdv, False),
-                            status=Status.SUCCESS, method="closed form (regular system)")
-    mode = singular
-    if mode == "auto":
-        mode = "gauge" if (not mkdv and s == 1) else "raise"
-    return _singular_w(kappa, s, eqn, mode, base, float(p[-1]), solvability_tol)
-
-
-def _singular_w(kappa: np.ndarray, s: int, eqn: str, mode: str, base, p_n: float,
-                solvability_tol: float) -> DeformationW:
-    """A singular periodic system: raise, flag, or fix the free w_0 by the gauge."""
-    n, mkdv = kappa.size, eqn == "mkdv"
-    solv = abs(_wrap(p_n))
-    what = ("mKdV with " + ("oriented even" if s == 1 else "anti-oriented odd") + f" N = {n}"
-            if mkdv else f"sine-Gordon with oriented N = {n}")
-    if mode == "raise":
-        raise SingularDeformationError(
-            f"the periodic system for w is singular ({what}); solvability quantity "
-            f"{solv:.3g} (mod 2 pi); pass singular='gauge' or 'flag'")
-    if mode == "flag":
-        return DeformationW(np.full(n, np.nan), eqn, s, True, None, solv, float("nan"),
-                            status=Status.NOT_COMPUTED,
-                            message=f"singular system ({what}), flagged", method="flag")
-    if solv > solvability_tol:
-        raise SingularDeformationError(
-            f"the periodic system for w is singular ({what}) and has no solution: the "
-            f"solvability quantity is {solv:.3g} (mod 2 pi), not 0")
-    q = base(0.0)
-    if mkdv:  # sum (-1)^n sin w_n = sum sin(w0 + (-1)^n q_n) = 0
-        qq = (-1.0) ** np.arange(n) * q
-        w0 = math.atan2(-np.sin(qq).sum(), np.cos(qq).sum())
-        gauge = "sum (-1)^n sin w_n = 0"
-    else:  # sum sin(w0 + q_n) = 0
-        w0 = math.atan2(-np.sin(q).sum(), np.cos(q).sum())
-        gauge = "sum sin w_n = 0"
-    w = base(w0)
-    return DeformationW(w, eqn, s, True, gauge, solv, _w_residual(w, kappa, s, mkdv, True),
-                        status=Status.SUCCESS, method=f"singular system, gauge {gauge}")
-
-
-def kappa_rate(w: np.ndarray, orientation: str | int, equation: str, nu: float,
-               rho: float = 1.0) -> np.ndarray:
-    r""":math:`\dot\kappa_n`, n = 0..N-1, from (eq:sine-Gordon_kappa2) (mKdV) or
-    (eq:sine-Gordon_kappa) (sine-Gordon), with :math:`w_{-1} = s\, w_{N-1}`."""
-    s = orientation_sign(check_orientation(orientation))
-    w = np.asarray(w, dtype=float)
-    w_prev = predecessors(w, s)
-    if check_equation(equation) == "mkdv":
-        return (1.0 + math.cos(nu)) / rho * (np.sin(w_prev) - np.sin(w))
-    return -(1.0 - math.cos(nu)) / rho * (np.sin(w) + np.sin(w_prev))
 
 
 @dataclass
@@ -336,17 +169,43 @@ def flow_velocity(configuration: Configuration, equation: str | None = None, rho
 
 # ---------------------------------------------------------------------------- the field
 class FlowField:
-    """Right-hand side of the flow on the state y = (b.ravel(), gamma.ravel()) of length 6N;
-    counts its evaluations (``nfev``) for the result of the integration it serves."""
+    r"""Right-hand side of the flow on the state y = (b.ravel(), gamma.ravel()) of length 6N;
+    counts its evaluations (``nfev``) for the result of the integration it serves.
+
+    ``field(t, y)`` is the integrator's lean path. What is constant along the flow is fixed at
+    construction: s, the equation, :math:`\nu`, the coefficients :math:`\varepsilon/\rho` and
+    :math:`\pm\sin\nu/\rho`, the closed form of the w system and which case applies (regular,
+    or singular with the gauge). Each evaluation computes :math:`T, \widetilde N, \kappa` by
+    :class:`~kaleidospace.analysis.frames.HingeFrameKernel`, w by the closed form (or the
+    gauge) and the two velocities by plain array arithmetic, into a new array; no result
+    objects. The values are those of :meth:`velocity` (the reference path through
+    :func:`deformation_w`, returning a :class:`FlowVelocity`) up to round-off, and so are the
+    errors: :class:`~kaleidospace.errors.InvalidInputError` for a vanishing
+    :math:`b_{n+1} \times b_n`; for a singular system under ``'raise'`` (``'auto'`` outside the
+    oriented sine-Gordon case), under ``'flag'`` (NaN velocities), or with its solvability
+    quantity above ``RHS_SOLVABILITY_TOL`` under ``'gauge'``, the evaluation goes through
+    :func:`deformation_w` and raises (:class:`SingularDeformationError`) or flags as it does.
+    One field serves one integration at a time (the kernel's buffers; not thread-safe).
+    """
 
     def __init__(self, cfg: Configuration, c: float, eqn: str, rho: float, eps: float,
                  singular: str):
-        self.n, self.s, self.eqn = cfg.n, cfg.sign, eqn
+        self.n, self.s, self.eqn = cfg.n, cfg.sign, check_equation(eqn)
         self.c = float(c)
         self.nu = math.acos(max(-1.0, min(1.0, self.c)))
         self.sin_nu = math.sin(self.nu)
         self.rho, self.eps, self.singular = rho, eps, singular
         self.nfev = 0
+        self._frame = HingeFrameKernel(self.n, self.s)
+        self._w = WSystem(self.n, self.s, self.eqn, singular, RHS_SOLVABILITY_TOL)
+        mkdv = self.eqn == "mkdv"
+        # (def:deformation_curve) and (prop1 / prop2): the mKdV hinge velocity is the negative
+        # of the sine-Gordon expression sin w T - cos w N
+        self._curve_coef = eps / rho
+        self._hinge_coef = (-1.0 if mkdv else 1.0) * (self.sin_nu / rho)
+        # padded (3, N + 1) work arrays of the kernel's layout: w per component row, cos w,
+        # sin w, two products (the padding column stays finite)
+        self._w3, self._cos, self._sin, self._prod1, self._prod2 = np.zeros((5, 3, self.n + 1))
 
     def split(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         n = self.n
@@ -356,17 +215,34 @@ class FlowField:
         return self.split(y)[0]
 
     def velocity(self, b: np.ndarray) -> FlowVelocity:
+        """The velocities at hinges b as a :class:`FlowVelocity` (the reference path)."""
         return _velocity(b, self.s, self.eqn, self.sin_nu, self.nu, self.rho, self.eps,
                          self.singular, RHS_SOLVABILITY_TOL)
 
     def __call__(self, t: float, y: np.ndarray) -> np.ndarray:
+        """dy/dt = (d b / dt, d gamma / dt) at y (the lean path, see the class docstring)."""
         self.nfev += 1
-        v = self.velocity(self.split(y)[0])
-        return np.concatenate([v.hinges.ravel(), v.curve.ravel()])
+        n = self.n
+        tan, nrm, kappa = self._frame.frame(y[: 3 * n].reshape(n, 3))  # padded (3, N + 1)
+        w3, cw, sw, a, b = self._w3, self._cos, self._sin, self._prod1, self._prod2
+        w3[:, :n] = self._w.solve(kappa)
+        np.cos(w3, out=cw)
+        np.sin(w3, out=sw)
+        out = np.empty(6 * n)
+        rows = out.reshape(2, n, 3).transpose(0, 2, 1)  # (hinges, curve) x component x n
+        np.multiply(sw, tan, out=a)  # hinges: +-(sin nu / rho) (sin w T - cos w N)
+        np.multiply(cw, nrm, out=b)
+        np.subtract(a, b, out=a)
+        np.multiply(self._hinge_coef, a[:, :n], out=rows[0])
+        np.multiply(cw, tan, out=a)  # curve: (eps / rho) (cos w T + sin w N)
+        np.multiply(sw, nrm, out=b)
+        np.add(a, b, out=a)
+        np.multiply(self._curve_coef, a[:, :n], out=rows[1])
+        return out
 
     def kappa(self, b: np.ndarray) -> np.ndarray:
-        t = tangents(b, self.s)
-        return frame_angles(t, np.cross(b, t), b, self.s)[0]
+        """The signed curvature angles kappa_0..kappa_{N-1} of hinges b."""
+        return self._frame.frame(b)[2]
 
     @staticmethod
     def initial_state(cfg: Configuration, eps: float) -> np.ndarray:
