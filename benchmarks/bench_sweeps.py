@@ -8,6 +8,11 @@ main before issue 17 and quoted in the issue (2-core machine, idle): table 31 s 
 verify 4 min 19 s. Each timing is the minimum of ``--repeat`` runs; the load (``uptime``) is
 printed with every number, since the machine is shared.
 
+The machine is shared and its speed drifts (the same checkout measured 8.4 s and 13.8 s for
+the same in-process table half an hour apart): compare against a baseline checkout run in the
+same session (``--baseline``; e.g. ``git worktree add /tmp/base 4218800`` for the start of
+issue 17) rather than against the quoted seconds.
+
 Rows: the table's rows; for verify, the claims' computed items (one per claim and N, the
 entries of the report's summary).
 

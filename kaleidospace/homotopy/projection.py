@@ -48,8 +48,8 @@ PROJECTION_OPTIONS = NewtonOptions(atol=1e-13, max_iters=50)
 #: solve is as fast at N = 8 and faster from N = 10 on)
 DENSE_BELOW = 10
 #: :func:`project_many` runs its starts together (stacked dense Jacobians, batched QR) up to
-#: this N and one by one (:func:`project`, O(N) banded steps) beyond it (measured crossover
-#: of ``benchmarks/bench_extreme.py --projections``)
+#: this N and one by one (:func:`project`, O(N) banded steps) beyond it (the crossover measured
+#: by ``benchmarks/bench_projections.py``: 2.3-4.8x at N = 6..9, 1.3-1.5x at N = 20, 1.0x at 30)
 BATCH_MAX_N = 24
 
 

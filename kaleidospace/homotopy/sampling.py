@@ -14,6 +14,15 @@ sources, in this order, until ``samples`` of them are found:
    (:func:`continue_in_c`: secant predictor, Newton corrector, adaptive step) -- this reaches
    fibres near the ends of the image of :math:`\pi_c`, where direct projection rarely converges.
 
+The starts of each source run in batches (:func:`kaleidospace.homotopy.projection.project_many`,
+:func:`continue_in_c_many`: one stacked evaluation and one batched solve per Newton iteration):
+as many starts as points are still wanted, then all the remaining ones after a batch that found
+none. The points are considered in start order, so the result is that of running the starts one
+by one (up to round-off); a ``numpy.random.Generator`` seed runs them one at a time (its draws
+are sequential). At :math:`|c| = 1` every point of the fibre is degenerate
+(:math:`b_{n+1} = c\, b_n`, Cauchy-Schwarz), so with ``degenerate="keep"`` or ``"exclude"``
+no random or continuation start is run (only the given starts) and the result says why.
+
 A point is accepted when its fibre residual max |F| is at most ``tol`` (default 1e-11); the
 same point reached twice (to 1e-9) is kept once. A start that fails is **recorded**, with its
 return code, never dropped silently: when c lies outside the image of :math:`\pi_c` (e.g.
