@@ -226,3 +226,25 @@ def test_cli_flow_json(capsys) -> None:
     with pytest.raises(SystemExit) as exc:
         main(["flow", "8", "--orientation", "oriented", "--json"])
     assert exc.value.code == 2
+
+
+def test_distance_to_orbit_refines_at_the_ends_of_the_grid():
+    """A point of the orbit just before the end of the period (nearest grid point: the last one)
+    is at distance ~0 from the orbit; the grid refinement must not stop at the grid's end
+    (before: the distance of b(t_max) = b(0) to the target, ~1e-2; verify's conjecture-2 check
+    at N = 12 failed with 4.2e-3 for that reason)."""
+    from kaleidospace.analysis.flows import dense_trajectory, distances_to_orbit, orbit_period
+
+    cfg = extreme_value(7, "anti").configuration
+    period = orbit_period(cfg, "sine-gordon", shifts=False, reversals=False).period
+    rhs, sol = dense_trajectory(cfg, "sine-gordon", period)
+    samples = 40
+    step = period / (samples - 1)
+    near_end = Configuration(rhs.hinges(sol(period - 0.2 * step)), "anti", unit_tol=1e-8)
+    near_start = Configuration(rhs.hinges(sol(0.2 * step)), "anti", unit_tol=1e-8)
+    far = distance_mod_o3(near_end.hinges, cfg.hinges)
+    assert far > 1e-3                                  # the last grid point is not the answer
+    d_end, d_start = distances_to_orbit(cfg, [near_end, near_start], "sine-gordon",
+                                        t_max=period, samples=samples)
+    assert d_end.distance <= 1e-9 and abs(d_end.time - (period - 0.2 * step)) <= 1e-6
+    assert d_start.distance <= 1e-9 and abs(d_start.time - 0.2 * step) <= 1e-6

@@ -288,8 +288,9 @@ def distances_to_orbit(configuration: Configuration, targets: Sequence[Configura
         d = distances_mod_o3(grid, tb)
         i = int(np.argmin(d))
         best_t, best_d = float(ts[i]), float(d[i])
-        if 0 < i < samples - 1:
-            t, dd, _ = closest_return(sol, rhs, ts[i - 1], ts[i + 1], tb)
+        if samples > 1:   # refine around the best grid point (one-sided at an end of the grid)
+            t, dd, _ = closest_return(sol, rhs, ts[max(i - 1, 0)], ts[min(i + 1, samples - 1)],
+                                      tb)
             if dd < best_d:
                 best_t, best_d = t, dd
         out.append(OrbitDistance(best_d, best_t, float(t_max), samples, status=Status.SUCCESS,
