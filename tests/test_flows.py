@@ -248,3 +248,8 @@ def test_distance_to_orbit_refines_at_the_ends_of_the_grid():
                                         t_max=period, samples=samples)
     assert d_end.distance <= 1e-9 and abs(d_end.time - (period - 0.2 * step)) <= 1e-6
     assert d_start.distance <= 1e-9 and abs(d_start.time - 0.2 * step) <= 1e-6
+    # a target just before the period's end whose grid minimum ties at t = 0 (b(t_max) = b(0)):
+    # the grid point 0 comes first in argmin, the minimum is in the last interval
+    just_before = Configuration(rhs.hinges(sol(period - 0.02 * step)), "anti", unit_tol=1e-8)
+    d = distances_to_orbit(cfg, [just_before], "sine-gordon", t_max=period, samples=samples)[0]
+    assert d.distance <= 1e-9 and abs(d.time - (period - 0.02 * step)) <= 1e-6

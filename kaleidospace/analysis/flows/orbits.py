@@ -288,8 +288,12 @@ def distances_to_orbit(configuration: Configuration, targets: Sequence[Configura
         d = distances_mod_o3(grid, tb)
         i = int(np.argmin(d))
         best_t, best_d = float(ts[i]), float(d[i])
-        if samples > 1:   # refine around the best grid point (one-sided at an end of the grid)
-            t, dd, _ = closest_return(sol, rhs, ts[max(i - 1, 0)], ts[min(i + 1, samples - 1)],
+        # refine around the best grid point; at an end of the grid around both ends (one-sided
+        # brackets): over one period b(t_max) = b(0), so a target just before t_max ties with
+        # the grid point t = 0
+        ends = (0, samples - 1) if i in (0, samples - 1) else (i,)
+        for j in ends if samples > 1 else ():
+            t, dd, _ = closest_return(sol, rhs, ts[max(j - 1, 0)], ts[min(j + 1, samples - 1)],
                                       tb)
             if dd < best_d:
                 best_t, best_d = t, dd
