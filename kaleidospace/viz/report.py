@@ -130,7 +130,10 @@ def plot_table(table: FibreTable, path: str | Path) -> None:
             ax.set_xlim(-1.05, 1.05)
             fig.colorbar(sc, ax=ax)
     axes[0][0].legend(fontsize=6, loc="lower left")
-    fig.tight_layout()
+    # fixed margins instead of tight_layout: the layout pass drew the figure once more (a third
+    # of the plot's time); the panels, labels and colour bars fit these margins for 1-2 rows
+    fig.subplots_adjust(left=0.05, right=0.985, bottom=0.09 if len(orients) > 1 else 0.15,
+                        top=0.95 if len(orients) > 1 else 0.9, wspace=0.3, hspace=0.4)
     save_figure(fig, path, dpi=110)
     plt.close(fig)
 
