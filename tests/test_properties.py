@@ -30,7 +30,9 @@ import kaleidospace.viz.view  # noqa: F401
 from kaleidospace.cli import main
 from kaleidospace.errors import InvalidInputError
 
-settings.register_profile("ci", max_examples=12, deadline=None,
+# "ci": the same examples on every run (a CI result is reproducible); "dev": new random
+# examples each run, to look for new defects (HYPOTHESIS_PROFILE=dev)
+settings.register_profile("ci", max_examples=12, deadline=None, derandomize=True,
                           suppress_health_check=[HealthCheck.function_scoped_fixture,
                                                  HealthCheck.too_slow])
 settings.register_profile("dev", max_examples=200, deadline=None,

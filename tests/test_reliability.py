@@ -817,3 +817,17 @@ def test_inspect_configuration_arguments(kw):
     cfg = extreme_value(7, "anti", starts=1).configuration
     with pytest.raises(InvalidInputError):
         inspect_configuration(cfg, dimensions=False, **kw)
+
+
+@pytest.mark.parametrize("text", ['["\\u001e0"]', '["a\\u2028b"]', '["x\\ry"]', '["\\u0085"]'])
+def test_error_quoting_a_line_separator_from_the_file_is_one_line(tmp_path, capsys, text):
+    """A message that quotes a user's value containing a character ``str.splitlines`` breaks at
+    (record separator, line / paragraph separators, carriage return, NEL) is still one line:
+    the character is escaped (found by the property test of ``view --from``)."""
+    f = tmp_path / "in.json"
+    f.write_text(text)
+    with pytest.raises(SystemExit) as exc:
+        main(["inspect", str(f)])
+    err = capsys.readouterr().err
+    assert exc.value.code == 2
+    assert len(err.splitlines()) == 1 and err.startswith("kaleidospace: error:"), err

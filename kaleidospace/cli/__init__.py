@@ -61,19 +61,26 @@ def cli() -> None:
     """Configuration spaces of Kaleidocycles: systems, extreme values, fibres, flows."""
 
 
+def _one_line(text: str) -> str:
+    """``text`` on one line: line breaks and tabs become spaces, every other character that is
+    not printable (e.g. the separators that ``str.splitlines`` also breaks at, such as
+    \\x1e or \\u2028, from a user's file quoted in a message) its escape."""
+    return "".join(c if c.isprintable() else " " if c in "\n\r\t"
+                   else c.encode("unicode_escape").decode("ascii") for c in text)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
     try:
         code = cli.main(args=argv, prog_name="kaleidospace", standalone_mode=False)
     except click.exceptions.UsageError as exc:
-        msg = exc.format_message().replace("\n", " ")
-        click.echo(f"kaleidospace: error: {msg}", err=True)
+        click.echo(_one_line(f"kaleidospace: error: {exc.format_message()}"), err=True)
         sys.exit(2)
     except ConvergenceError as exc:
-        click.echo(f"kaleidospace: failed: {exc}".replace("\n", " "), err=True)
+        click.echo(_one_line(f"kaleidospace: failed: {exc}"), err=True)
         sys.exit(1)
     except KaleidospaceError as exc:
-        click.echo(f"kaleidospace: error: {exc}".replace("\n", " "), err=True)
+        click.echo(_one_line(f"kaleidospace: error: {exc}"), err=True)
         sys.exit(2)
     except MemoryError:
         click.echo("kaleidospace: error: out of memory (the computation is too large for this "
