@@ -68,8 +68,13 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..moduli.curve import DEGENERATE_CROSS_TOL, darboux_curve
-from ..moduli.validation import check_hinges, check_orientation, orientation_sign
-from ..numerics.hinges import predecessors, successors
+from ..moduli.validation import (
+    check_hinges,
+    check_orientation,
+    check_positive_int,
+    orientation_sign,
+)
+from ..numerics.hinges import check_sign, predecessors, successors
 from ..results import DETAIL, Result, Status
 
 __all__ = [
@@ -247,11 +252,7 @@ class HingeFrameKernel:
     """
 
     def __init__(self, n: int, sign: int) -> None:
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-            raise InvalidInputError(f"n must be a positive integer, got {n!r}")
-        if sign not in (1, -1):
-            raise InvalidInputError(f"the orientation sign must be +1 or -1, got {sign!r}")
-        self.n, self.sign = n, s = int(n), int(sign)
+        self.n, self.sign = n, s = check_positive_int(n, "n"), check_sign(sign)
         m = self._m = n + 1
         # flat buffers of five rows of length M (+ one element read by the last slice):
         # b: columns b_0..b_N; t: columns T_{-1}, T_0..T_{N-1}

@@ -400,14 +400,14 @@ def _spawn_pool(n_workers: int):
 
 
 @contextlib.contextmanager
-def shared_pool(workers: int | None = None):
+def shared_pool(workers: int | None = None, scheduler: str | Any | None = None):
     """Run the local sweeps of the enclosed block on one process pool (e.g. the extremes and
     then the fibres of a table): the workers are spawned, and import the package, once instead
-    of once per sweep. ``workers`` as in :func:`run_sweep` (default :data:`DEFAULT_WORKERS`);
-    with one worker nothing is started (the sweeps run inline). Sweeps on a Dask scheduler
-    are not affected. Results do not depend on it."""
+    of once per sweep. ``workers`` and ``scheduler`` as in :func:`run_sweep` (default
+    :data:`DEFAULT_WORKERS`); with one worker or a Dask scheduler nothing is started (the
+    sweeps run inline or on the scheduler). Results do not depend on it."""
     n = DEFAULT_WORKERS if workers is None else check_positive_int(workers, "workers", 1, 1024)
-    if n <= 1:
+    if n <= 1 or scheduler is not None:
         yield None
         return
     with _spawn_pool(n) as pool:

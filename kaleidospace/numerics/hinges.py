@@ -28,11 +28,12 @@ import numpy as np
 from ..errors import InvalidInputError
 from .rank import RANK_RTOL, RankEvidence, column_space
 
-__all__ = ["successors", "predecessors", "dot_products", "orbit_directions", "orbit_basis",
-           "random_hinges", "normalise_rows", "cross_matrices", "resample_hinges"]
+__all__ = ["check_sign", "successors", "predecessors", "dot_products", "orbit_directions",
+           "orbit_basis", "random_hinges", "normalise_rows", "cross_matrices", "resample_hinges"]
 
 
-def _sign(sign: int) -> int:
+def check_sign(sign: int) -> int:
+    """The orientation sign s of b_N = s b_0: +1 or -1 (anything else raises)."""
     if sign not in (1, -1):
         raise InvalidInputError(f"the orientation sign must be +1 or -1, got {sign!r}")
     return int(sign)
@@ -42,7 +43,7 @@ def successors(b: np.ndarray, sign: int) -> np.ndarray:
     """:math:`b_{n+1}` for n = 0..N-1 with :math:`b_N = s b_0` (shape of ``b``, a new array)."""
     b = np.asarray(b)
     nxt = np.roll(b, -1, axis=0)
-    nxt[-1] = _sign(sign) * b[0]
+    nxt[-1] = check_sign(sign) * b[0]
     return nxt
 
 
@@ -50,7 +51,7 @@ def predecessors(b: np.ndarray, sign: int) -> np.ndarray:
     """:math:`b_{n-1}` for n = 0..N-1 with :math:`b_{-1} = s b_{N-1}`."""
     b = np.asarray(b)
     prv = np.roll(b, 1, axis=0)
-    prv[0] = _sign(sign) * b[-1]
+    prv[0] = check_sign(sign) * b[-1]
     return prv
 
 

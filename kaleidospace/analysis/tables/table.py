@@ -31,7 +31,6 @@ False
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 from collections import Counter
 from collections.abc import Iterable, Sequence
@@ -394,36 +393,24 @@ def fibre_dimension_table(ns: Iterable[int], c_grid: int | Sequence[float] = 21,
     grid = c_values(c_grid)
     common = {"seed": seed, "workers": workers, "scheduler": scheduler, "store": store,
               "progress": progress}
-    with contextlib.ExitStack() as pool:
-        if scheduler is None:      # the three sweeps on one local pool
-            pool.enter_context(shared_pool(workers))
-        return _table_sweeps(ns, orientations, grid, starts, samples, offset, include_extremes,
-                             critical_starts, critical, common, seed,
-                             grid if not isinstance(c_grid, int) else int(c_grid))
-
-
-def _table_sweeps(ns: list[int], orientations: list[str], grid: list[float], starts: int,
-                  samples: int, offset: float, include_extremes: bool,
-                  critical_starts: int | None, critical: Sequence[CriticalValuesResult] | None,
-                  common: dict, seed: int, grid_param: Any) -> FibreTable:
-    """The extremes, critical values and fibre rows of :func:`fibre_dimension_table`."""
-    extremes, elapsed, notes = (_extremes(ns, orientations, common) if include_extremes
-                                else ({}, 0.0, []))
-    crit, crit_elapsed, crit_notes = _critical(ns, orientations, critical_starts, critical,
-                                               common)
-    elapsed += crit_elapsed
-    notes += crit_notes
-    base = {"starts": int(starts), "samples": int(samples)}
-    labelled = []
-    for n in ns:
-        for o in orientations:
-            labelled += [(SweepItem("table.fibre", n, o, c, base), "grid") for c in grid]
-            if f"{n}:{o}" in extremes:
-                labelled += _extreme_rows(n, o, extremes[f"{n}:{o}"], base, offset)
-            labelled += _critical_rows(n, o, crit.get(f"{n}:{o}", []), base,
-                                       [float(it.c) for it, _ in labelled
-                                        if it.n == n and it.orientation == o])
-    sw = run_sweep([it for it, _ in labelled], desc="fibres", **common)
+    with shared_pool(workers, scheduler):      # the three sweeps on one local pool
+        extremes, elapsed, notes = (_extremes(ns, orientations, common) if include_extremes
+                                    else ({}, 0.0, []))
+        crit, crit_elapsed, crit_notes = _critical(ns, orientations, critical_starts, critical,
+                                                   common)
+        elapsed += crit_elapsed
+        notes += crit_notes
+        base = {"starts": int(starts), "samples": int(samples)}
+        labelled = []
+        for n in ns:
+            for o in orientations:
+                labelled += [(SweepItem("table.fibre", n, o, c, base), "grid") for c in grid]
+                if f"{n}:{o}" in extremes:
+                    labelled += _extreme_rows(n, o, extremes[f"{n}:{o}"], base, offset)
+                labelled += _critical_rows(n, o, crit.get(f"{n}:{o}", []), base,
+                                           [float(it.c) for it, _ in labelled
+                                            if it.n == n and it.orientation == o])
+        sw = run_sweep([it for it, _ in labelled], desc="fibres", **common)
     rows = [summarise_row(it.n, it.orientation, float(it.c), lab, read_fibre_row(r),
                           sw.errors.get(i))
             for i, ((it, lab), r) in enumerate(zip(labelled, sw.results, strict=True))]
@@ -433,7 +420,7 @@ def _table_sweeps(ns: list[int], orientations: list[str], grid: list[float], sta
     errors = {f"{it.n}:{it.orientation}:{it.c!r}": sw.errors[i]
               for i, (it, _) in enumerate(labelled) if i in sw.errors}
     rows.sort(key=lambda r: (r.n, r.orientation, r.c))
-    params = {"ns": ns, "c_grid": grid_param,
+    params = {"ns": ns, "c_grid": grid if not isinstance(c_grid, int) else int(c_grid),
               "orientations": orientations, "starts": starts, "samples": samples,
               "include_extremes": include_extremes, "offset": offset,
               "feasibility_tol": FEASIBILITY_TOL, "critical_starts": critical_starts,

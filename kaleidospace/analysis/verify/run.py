@@ -19,7 +19,6 @@ Examples
 
 from __future__ import annotations
 
-import contextlib
 import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -187,24 +186,6 @@ def check_verify_size(ns: Sequence[int], small_n: Sequence[int] = (3, 4, 5),
     return size
 
 
-def _verify_sweeps(ns: list[int], small_n: list[int], small_n_starts: int, quick: bool,
-                   common: dict) -> tuple[SweepResult, SweepResult, dict, dict]:
-    """The two sweeps of :func:`verify`: the extremes, then the checks and the fibre rows at
-    the generic c chosen from the extremes. Returns (sweep 1, sweep 2, extremes, generic c)."""
-    ext_items = [extreme_item(n, "anti") for n in ns] + [extreme_item(n, "oriented")
-                                                          for n in ns if n % 2 == 1]
-    sw1 = run_sweep(ext_items, desc="verify: extremes", **common)
-    ext = {(it.n, it.orientation): read_extreme(r) for it, r in sw1.pairs()}
-    generic_c = _generic_c(ns, ext)
-    fibre_items = [SweepItem("table.fibre", key[0], key[1].replace("0", ""), c,
-                             {"starts": 6, "samples": 2, "keep_points": True})
-                   for key, c in generic_c.items()]
-    generic_c = {(k[0], k[1]): c for k, c in generic_c.items() if k[1] != "anti0"}
-    sw2 = run_sweep(_check_items(ns, small_n, small_n_starts, quick) + fibre_items,
-                    desc="verify: claims", **common)
-    return sw1, sw2, ext, generic_c
-
-
 def verify(ns: Iterable[int], *, seed: int = 0, workers: int | None = None,
            scheduler: Any = None, store: ResultStore | str | None = None,
            progress: bool = True, small_n: Sequence[int] = (3, 4, 5), small_n_starts: int = 40,
@@ -246,10 +227,18 @@ def verify(ns: Iterable[int], *, seed: int = 0, workers: int | None = None,
     check_verify_size(ns, small_n, max_items)
     common = {"seed": seed, "workers": workers, "scheduler": scheduler, "store": store,
               "progress": progress}
-    with contextlib.ExitStack() as pool:
-        if scheduler is None:      # both sweeps on one local pool
-            pool.enter_context(shared_pool(workers))
-        sw1, sw2, ext, generic_c = _verify_sweeps(ns, small_n, small_n_starts, quick, common)
+    with shared_pool(workers, scheduler):      # both sweeps on one local pool
+        ext_items = [extreme_item(n, "anti") for n in ns] + [extreme_item(n, "oriented")
+                                                              for n in ns if n % 2 == 1]
+        sw1 = run_sweep(ext_items, desc="verify: extremes", **common)
+        ext = {(it.n, it.orientation): read_extreme(r) for it, r in sw1.pairs()}
+        generic_c = _generic_c(ns, ext)
+        fibre_items = [SweepItem("table.fibre", key[0], key[1].replace("0", ""), c,
+                                 {"starts": 6, "samples": 2, "keep_points": True})
+                       for key, c in generic_c.items()]
+        generic_c = {(k[0], k[1]): c for k, c in generic_c.items() if k[1] != "anti0"}
+        sw2 = run_sweep(_check_items(ns, small_n, small_n_starts, quick) + fibre_items,
+                        desc="verify: claims", **common)
     checks, rows = _read(sw2)
     verdicts = _verdicts(ns, small_n, quick, ext, checks, rows, generic_c, seed)
     params = {"ns": ns, "small_n": list(small_n), "small_n_starts": small_n_starts,
