@@ -76,6 +76,11 @@ CONTINUATION_BASE_N = 40
 AGREEMENT_TOL = 1e-10
 #: an ascent trial step leaving M_N by more than this (max |F|) is rejected unprojected
 TRIAL_RESIDUAL_MAX = 1.0
+#: far from a critical point (|projected gradient| > ASCENT_LOOSE_GRADIENT) the ascent projects
+#: its trials onto M_N only to max |F| <= ASCENT_LOOSE_ATOL (the next SQP step, whose
+#: right-hand side carries -F, corrects the rest); near one to 1e-12
+ASCENT_LOOSE_ATOL = 1e-6
+ASCENT_LOOSE_GRADIENT = 1e-4
 
 
 def default_sense(n: int, orientation: str) -> int:
@@ -198,7 +203,10 @@ def _sqp_ascent(eq, x, sense, max_iters=200, grad_tol=1e-9, mu=1.0):
     the linearised constraints -- then re-projects onto M_N. Large mu gives a projected-gradient
     step of length ~ 1/mu, small mu the Newton step; mu shrinks after an accepted step (sense*c
     increased) and grows after a rejected one; a trial with max |F| > TRIAL_RESIDUAL_MAX is
-    rejected without projecting it. The KKT matrix, the projections and the
+    rejected without projecting it. While the projected gradient is larger than
+    ASCENT_LOOSE_GRADIENT the trials are projected only to ASCENT_LOOSE_ATOL (a Newton step or
+    two less per trial; the increase of c is then tested with that slack), near a critical
+    point to 1e-12. The KKT matrix, the projections and the
     projected gradients are factored in place in the structured workspaces of one
     :class:`~kaleidospace.homotopy.kkt.KKTSolver` and one
     :class:`~kaleidospace.homotopy.projection.MinNormStepper` for the whole ascent.
@@ -225,13 +233,15 @@ def _sqp_ascent(eq, x, sense, max_iters=200, grad_tol=1e-9, mu=1.0):
             mu *= 4.0
             continue
         xt = x + sol[:k]
+        loose = gn > ASCENT_LOOSE_GRADIENT
+        atol, slack = (ASCENT_LOOSE_ATOL, 10 * ASCENT_LOOSE_ATOL) if loose else (1e-12, 0.0)
         # a trial that the linearisation leaves far off M_N is rejected before its projection
         # (which would cost 7-11 Newton steps and rarely gains): as a failed projection
-        trial = (_project(eq, xt, atol=1e-12, stepper=stepper)
+        trial = (_project(eq, xt, atol=atol, stepper=stepper)
                  if np.all(np.isfinite(xt)) and float(np.max(np.abs(eq.residual(xt))))
                  <= TRIAL_RESIDUAL_MAX else None)
         if (trial is not None and trial.success and abs(trial.x[-1]) < 1
-                and sense * (trial.x[-1] - c) > -1e-15):
+                and sense * (trial.x[-1] - c) > -1e-15 - slack):
             x, c = trial.x, trial.x[-1]
             lam, g = projected_gradient(eq, x, sense, stepper.solver)
             gn = float(np.linalg.norm(g))

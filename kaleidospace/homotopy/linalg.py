@@ -282,14 +282,26 @@ class BorderedLU:
         self._buf[o_21 + plan.c21[0]] = plan.c21[1]
         self._buf[o_22 + plan.c22[0]] = plan.c22[1]
         self._o_21 = o_21
-        self._template = np.zeros(o_21, dtype=self.dtype)
-        self._template[o_work + plan.c12[0]] = plan.c12[1]
         src = np.concatenate([plan.core_src, plan.b12_src, plan.b21_src, plan.b22_src])
         # value_map: the values come as an extended vector and pattern entry i is value_map[i]
-        self._src = src if value_map is None else np.asarray(value_map)[src]
-        self._dst = np.concatenate([plan.core_dst, o_work + plan.b12_dst, o_21 + plan.b21_dst,
-                                    o_22 + plan.b22_dst])
-        self._rp = np.zeros(plan.size + plan.n_aux, dtype=self.dtype)
+        src = src if value_map is None else np.asarray(value_map)[src]
+        dst = np.concatenate([plan.core_dst, o_work + plan.b12_dst, o_21 + plan.b21_dst,
+                              o_22 + plan.b22_dst])
+        # the band array and [A12 | rhs] (overwritten by LAPACK) are refilled by one gather
+        # from (values, constants of A12, 0): every position of that part has a source (0
+        # off the pattern), which is faster than copying a template and scattering; A21 and
+        # A22 by a scatter of their pattern entries
+        head = dst < o_21
+        self._tail = np.append(np.asarray(plan.c12[1], dtype=self.dtype), 0.0)
+        self._fill_src = np.full(o_21, self._tail.size - 1, dtype=np.intp)
+        self._fill_src[o_work + plan.c12[0]] = np.arange(plan.c12[0].size)
+        self._fill_pattern = (dst[head], src[head])
+        self._fill: np.ndarray | None = None     # built for values of size self._fill_nv
+        self._fill_nv = -1
+        self._src, self._dst = src[~head], dst[~head]
+        self._unperm = np.argsort(plan.perm)
+        self._perm_core, self._perm_border = plan.perm[:nc], plan.perm[nc:]
+        self._rp = np.zeros(nb, dtype=self.dtype)     # border right-hand side (aux: 0)
         self._gbtrf, self._gbtrs, self._getrf, self._getrs = lapack.get_lapack_funcs(
             ("gbtrf", "gbtrs", "getrf", "getrs"), dtype=self.dtype)
         self._lu = self._ipiv = self._z = self._slu = self._spiv = None
@@ -301,12 +313,16 @@ class BorderedLU:
         p = self.plan
         self._lu = None
         buf = self._buf
-        buf[: self._o_21] = self._template
+        nv = values.shape[0]
+        if nv != self._fill_nv:
+            self._fill, self._fill_nv = self._fill_map(nv), nv
+        ext = np.concatenate([values, self._tail]).astype(self.dtype, copy=False)
+        np.take(ext, self._fill, out=buf[: self._o_21], mode="clip")
         buf[self._dst] = values[self._src]
         lu, ipiv, info = self._gbtrf(self._ab, p.kl, p.ku, overwrite_ab=1)
         if info != 0:
             raise np.linalg.LinAlgError(f"singular banded core (gbtrf info {info})")
-        nc, nb = p.n_core, p.n_border
+        nb = p.n_border
         work = self._work
         rp = None
         if rhs is not None:
@@ -314,13 +330,23 @@ class BorderedLU:
                 self._lu, self._ipiv = lu, ipiv
                 self._schur(lu, ipiv)
                 return self.solve(rhs)
-            rp = self._permuted(rhs)
-            work[:, nb] = rp[:nc]
+            # the right-hand side in the plan's order: core part straight into the last
+            # column of [A12 | rhs], border part (zeros for the auxiliary unknowns) aside
+            np.take(rhs, self._perm_core, out=work[:, nb], mode="clip")
+            rp = self._rp.copy()
+            rp[: nb - p.n_aux] = rhs[self._perm_border]
         sol = self._schur(lu, ipiv, with_rhs=rp is not None)
         self._lu, self._ipiv = lu, ipiv
         if rp is None:
             return None
-        return self._finish(sol[:, nb:], rp[nc:, None])[:, 0]
+        return self._finish(sol[:, nb:], rp[:, None])[:, 0]
+
+    def _fill_map(self, nv: int) -> np.ndarray:
+        """Sources in (values (nv,), constants of A12, 0) of the band array and [A12 | rhs]."""
+        fill = self._fill_src + nv
+        dst, src = self._fill_pattern
+        fill[dst] = src
+        return fill
 
     def _schur(self, lu, ipiv, with_rhs: bool = False):
         """Z = A11^{-1} [A12 | rhs] in one gbtrs call and the LU of S = A22 - A21 Z."""
@@ -338,15 +364,6 @@ class BorderedLU:
             self._z, self._slu, self._spiv = z, slu, spiv
         return sol
 
-    def _permuted(self, rhs: np.ndarray) -> np.ndarray:
-        """rhs (size,) in the plan's order, with zeros for the auxiliary unknowns."""
-        p = self.plan
-        if not p.n_aux:
-            return rhs[p.perm]
-        rp = self._rp.copy()
-        rp[: p.size] = rhs[p.perm]
-        return rp
-
     def _finish(self, z: np.ndarray, r2: np.ndarray) -> np.ndarray:
         """x from z = A11^{-1} r1 and the border right-hand side r2, back in original order."""
         p = self.plan
@@ -357,9 +374,7 @@ class BorderedLU:
             xp[p.n_core:] = x2
         else:
             xp[:] = z
-        x = np.empty((p.size, z.shape[1]), dtype=self.dtype)
-        x[p.perm] = xp[: p.size]
-        return x
+        return xp[self._unperm]
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         """Solve with the current factorisation; ``rhs`` (size,) or (size, k)."""
@@ -479,7 +494,12 @@ class AugmentedSolver:
         if lu is None:
             lu = self._lus[dtype] = BorderedLU(self.plan, dtype, self._value_map(dtype))
         m, k = self.shape
-        scale = float(np.max(np.abs(values))) if values.size else 1.0
+        if not values.size:
+            scale = 1.0
+        elif values.dtype.kind == "c":
+            scale = float(np.max(np.abs(values)))
+        else:   # max |v| without the temporary |values|
+            scale = max(float(values.max()), -float(values.min()))
         self._d = self.regularisation * max(scale, 1.0) ** 2
         self._vals = values
         self._lu = None
