@@ -47,7 +47,7 @@ import scipy.sparse.linalg as spla
 
 from ..moduli.equations import KaleidocycleEquations
 
-__all__ = ["min_norm_step", "min_norm_steps", "QR_RANK_RATIO", "solve_bordered",
+__all__ = ["min_norm_step", "min_norm_steps", "dense_min_norm", "QR_RANK_RATIO", "solve_bordered",
            "zigzag_ordering", "DEFAULT_REGULARISATION",
            "DENSE_FALLBACK_MAX", "BorderedPlan", "bordered_plan", "BorderedLU",
            "AugmentedSolver", "augmented_solver", "single_blas_thread"]
@@ -427,7 +427,7 @@ def _fallback_solve(a: sp.spmatrix, rhs: np.ndarray) -> np.ndarray:
     except RuntimeError:
         if a.shape[0] > DENSE_FALLBACK_MAX:
             raise np.linalg.LinAlgError("singular bordered system") from None
-        return np.linalg.lstsq(a.toarray(), rhs, rcond=None)[0]
+        return dense_min_norm(a.toarray(), rhs)
 
 
 def _matvec(rows: np.ndarray, cols: np.ndarray, vals: np.ndarray, v: np.ndarray,
@@ -588,20 +588,69 @@ def augmented_solver(eq, regularisation: float = DEFAULT_REGULARISATION,
                            plan=_equations_plan(eq.n, eq.sign, eq.c_free, eq.gauge))
 
 
+@lru_cache(maxsize=512)
+def _gelsy_lwork(kind: str, m: int, n: int, nrhs: int) -> int:
+    query = lapack.zgelsy_lwork if kind == "c" else lapack.dgelsy_lwork
+    work, info = query(m, n, nrhs, 0.0)
+    return max(int(np.real(work)), 1) if info == 0 else max(m, n, 1) * (n + 64 + nrhs)
+
+
+def dense_min_norm(a: np.ndarray, b: np.ndarray, rcond: float | None = None) -> np.ndarray:
+    """Minimum-norm least-squares solution x of the dense system a x = b (``b`` (m,) or
+    (m, r)), real or complex, of any rank.
+
+    LAPACK ``gelsy``: a complete orthogonal factorisation (QR with column pivoting, then the
+    trailing rows of R annihilated), 2-5x faster than the SVD of ``numpy.linalg.lstsq`` at the
+    sizes of this package (20-200 unknowns) and the same minimum-norm solution. The numerical
+    rank is the largest r whose leading triangular block has condition number below 1/rcond
+    (default ``rcond`` eps * max(m, n), as ``numpy.linalg.lstsq``). Raises
+    ``numpy.linalg.LinAlgError`` on non-finite input (as the SVD does). The inputs are not
+    modified.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a = np.array([[1.0, 1.0], [2.0, 2.0]])        # rank 1
+    >>> dense_min_norm(a, np.array([1.0, 2.0]))
+    array([0.5, 0.5])
+    """
+    a = np.asarray(a)
+    b = np.asarray(b)
+    m, n = a.shape
+    one = b.ndim == 1
+    dtype = np.result_type(a.dtype, b.dtype, float)
+    nrhs = 1 if one else b.shape[1]
+    if m == 0 or n == 0:
+        return np.zeros(n if one else (n, nrhs), dtype=dtype)
+    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+        raise np.linalg.LinAlgError("non-finite entries in a least-squares problem")
+    cond = np.finfo(float).eps * max(m, n) if rcond is None else float(rcond)
+    bb = np.zeros((max(m, n), nrhs), dtype=dtype, order="F")
+    bb[:m] = b[:, None] if one else b
+    solve = lapack.zgelsy if dtype.kind == "c" else lapack.dgelsy
+    _, x, _, _, info = solve(np.array(a, dtype=dtype, order="F"), bb, np.zeros(n, np.int32),
+                             cond, _gelsy_lwork(dtype.kind, m, n, nrhs), overwrite_a=1,
+                             overwrite_b=1)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"gelsy failed (info {info})")
+    return x[:n, 0] if one else x[:n]
+
+
 def min_norm_step(jac, rhs: np.ndarray, regularisation: float = DEFAULT_REGULARISATION,
                   row_sites: np.ndarray | None = None,
                   col_sites: np.ndarray | None = None, rcond: float | None = None,
                   refine: int = 1) -> np.ndarray:
     """Minimum-norm solution dx of J dx = rhs (least squares when inconsistent).
 
-    ``jac`` dense: ``numpy.linalg.lstsq`` (SVD, any rank). ``jac`` sparse: the augmented
+    ``jac`` dense: :func:`dense_min_norm` (complete orthogonal factorisation, any rank).
+    ``jac`` sparse: the augmented
     system above, solved by the banded + bordered :class:`AugmentedSolver` when
     ``row_sites``/``col_sites`` are given (O(N); its plan is cached per pattern), else by
     SuperLU. ``refine`` steps of iterative refinement on the augmented system recover the
     accuracy lost to ill-conditioning. Real or complex.
     """
     if not sp.issparse(jac):
-        return np.linalg.lstsq(np.asarray(jac), rhs, rcond=rcond)[0]
+        return dense_min_norm(jac, rhs, rcond)
     m, k = jac.shape
     if row_sites is not None and col_sites is not None:
         coo = sp.coo_matrix(jac)
@@ -622,7 +671,7 @@ def min_norm_step(jac, rhs: np.ndarray, regularisation: float = DEFAULT_REGULARI
     try:
         solve = spla.splu(aug, permc_spec="MMD_AT_PLUS_A").solve
     except RuntimeError:  # exactly singular even with the regularisation
-        return np.linalg.lstsq(jac.toarray(), rhs, rcond=rcond)[0]
+        return dense_min_norm(jac.toarray(), rhs, rcond)
     sol = solve(b)
     for _ in range(refine):
         sol = sol + solve(b - aug @ sol)
@@ -630,7 +679,8 @@ def min_norm_step(jac, rhs: np.ndarray, regularisation: float = DEFAULT_REGULARI
 
 
 #: a batched QR step is used when min |R_ii| / max |R_ii| of the triangular factor is above
-#: this; below it (near rank deficiency) the step of that point is the SVD least-squares one
+#: this; below it (near rank deficiency) the step of that point is the rank-revealing one of
+#: dense_min_norm
 QR_RANK_RATIO = 1e-8
 
 
@@ -642,9 +692,9 @@ def min_norm_steps(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     One batched QR of the J^H (m <= k; of J when m > k, least squares) for the whole stack,
     then triangular solves: a few numpy calls instead of K LAPACK least-squares calls. A point
     whose triangular factor is nearly singular (min |R_ii| <= :data:`QR_RANK_RATIO`
-    max |R_ii|, or not finite) gets the SVD step of ``numpy.linalg.lstsq`` (``rcond=None``)
+    max |R_ii|, or not finite) gets the step of :func:`dense_min_norm` (default ``rcond``)
     instead, so that rank-deficient Jacobians keep the cut-off of the one-point step; the
-    steps agree with :func:`min_norm_step` to round-off. A row whose SVD fails (non-finite
+    steps agree with :func:`min_norm_step` to round-off. A row whose solve fails (non-finite
     input) is NaN.
     """
     jac = np.asarray(jac)
@@ -675,7 +725,7 @@ def min_norm_steps(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
             ok[idx] = True
     for i in np.flatnonzero(~ok):
         try:
-            out[i] = np.linalg.lstsq(jac[i], rhs[i], rcond=None)[0]
-        except np.linalg.LinAlgError:   # (non-finite input: the SVD does not converge)
+            out[i] = dense_min_norm(jac[i], rhs[i])
+        except np.linalg.LinAlgError:   # (non-finite input)
             out[i] = np.nan
     return out

@@ -35,7 +35,7 @@ from ..moduli.configuration import Configuration
 from ..moduli.equations import KaleidocycleEquations
 from ..moduli.validation import check_finite_array, check_n
 from ..results import DETAIL, PRIVATE, Result
-from .linalg import DENSE_FALLBACK_MAX, augmented_solver, min_norm_steps
+from .linalg import DENSE_FALLBACK_MAX, augmented_solver, dense_min_norm, min_norm_steps
 from .newton import NewtonCode, NewtonOptions, newton, newton_many
 
 __all__ = ["ProjectionResult", "project", "project_many", "project_configuration",
@@ -108,7 +108,7 @@ class MinNormStepper:
             except np.linalg.LinAlgError:
                 if self.eq.n_unknowns > DENSE_FALLBACK_MAX:
                     raise
-        return np.linalg.lstsq(self.eq.jacobian_dense(x), rhs, rcond=None)[0]
+        return dense_min_norm(self.eq.jacobian_dense(x), rhs)
 
 
 def min_norm_stepper(eq: KaleidocycleEquations, dense: bool | None = None,
