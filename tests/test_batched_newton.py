@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from kaleidospace.homotopy.kkt import kkt_dense, kkt_matrix
-from kaleidospace.homotopy.linalg import min_norm_steps
+from kaleidospace.homotopy.linalg import dense_min_norm, min_norm_steps
 from kaleidospace.homotopy.newton import NewtonCode, NewtonOptions, newton, newton_many
 from kaleidospace.homotopy.projection import PROJECTION_OPTIONS, project, project_many
 from kaleidospace.homotopy.sampling import continue_in_c, continue_in_c_many, sample_fibre
@@ -61,6 +61,35 @@ def test_batched_min_norm_steps_equal_lstsq_also_when_rank_deficient():
         assert np.max(np.abs(min_norm_steps(z, rhs) - refz)) <= 1e-10
     bad = np.full((1, 3, 4), np.nan)
     assert np.all(np.isnan(min_norm_steps(bad, np.ones((1, 3)))))
+
+
+@pytest.mark.parametrize("complex_", [False, True])
+def test_dense_min_norm_is_the_minimum_norm_least_squares_solution(complex_):
+    # the rank-revealing solve (gelsy) against the SVD of numpy.linalg.lstsq on full-rank,
+    # rank-deficient, wide and tall systems; the solution is orthogonal to ker A (minimum
+    # norm) and solves the normal equations A^H (A x - b) = 0 (least squares)
+    rng = np.random.default_rng(7)
+    for m, k, rank in ((15, 18, 15), (18, 18, 16), (20, 12, 12), (20, 12, 9), (9, 30, 5)):
+        left = rng.normal(size=(m, rank)) + (1j * rng.normal(size=(m, rank)) if complex_ else 0)
+        a = left @ rng.normal(size=(rank, k))                             # rank ``rank``
+        b = rng.normal(size=m) + (1j * rng.normal(size=m) if complex_ else 0)
+        a0, b0 = a.copy(), b.copy()
+        x = dense_min_norm(a, b)
+        assert np.array_equal(a, a0) and np.array_equal(b, b0)          # inputs untouched
+        ref = np.linalg.lstsq(a, b, rcond=None)[0]
+        scale = max(1.0, float(np.abs(ref).max()))
+        assert np.max(np.abs(x - ref)) <= 1e-10 * scale
+        assert np.max(np.abs(a.conj().T @ (a @ x - b))) <= 1e-10 * np.abs(a).max() ** 2 * scale
+        _, s, vh = np.linalg.svd(a)
+        assert int(np.sum(s > 1e-10 * s[0])) == rank
+        kernel = vh[rank:].conj()                                         # ker A, columns
+        assert np.max(np.abs(kernel.conj() @ x), initial=0.0) <= 1e-10 * scale
+        two = dense_min_norm(a, np.stack([b, 2 * b], axis=1))           # several right sides
+        assert np.max(np.abs(two[:, 1] - 2 * x)) <= 1e-10 * scale
+    with pytest.raises(np.linalg.LinAlgError):
+        dense_min_norm(np.full((3, 4), np.nan), np.ones(3))
+    with pytest.raises(ValueError):
+        dense_min_norm(np.eye(2), np.ones(2), method="qr")
 
 
 def test_newton_many_follows_newton_row_by_row():
