@@ -419,10 +419,14 @@ def _tangent_basis(jac: np.ndarray) -> tuple[np.ndarray, RankEvidence]:
     return null_space(jac)
 
 
+#: the projected Hessian multiplies a dense H up to this many unknowns (a sparse H beyond)
+DENSE_HESSIAN_MAX = 300
+
+
 def projected_hessian(eq: KaleidocycleEquations, x: np.ndarray, lam: np.ndarray,
                       sense: int = 1, rtol: float = INERTIA_RTOL) -> ProjectedHessian:
     """The projected Hessian of L = sense * c - lam . F at the gauge point x (dense kernel
-    basis and eigenproblem on one BLAS thread, sparse H; see :class:`ProjectedHessian`)."""
+    basis, Hessian and eigenproblem on one BLAS thread; see :class:`ProjectedHessian`)."""
     with single_blas_thread():
         return _projected_hessian(eq, x, lam, sense, rtol)
 
@@ -434,7 +438,14 @@ def _projected_hessian(eq: KaleidocycleEquations, x: np.ndarray, lam: np.ndarray
     hv = -hessian_values(eq, lam)
     k = eq.n_unknowns
     if basis.shape[1]:
-        hz = sp.csr_matrix((hv, (rows, cols)), shape=(k, k)) @ basis
+        if k <= DENSE_HESSIAN_MAX:
+            # H dense (the basis is dense anyway): one scatter and one matrix product instead
+            # of a sparse matrix built per call (about 0.7 ms of a 3 ms check at N = 50)
+            h = np.zeros((k, k))
+            h[rows, cols] = hv
+            hz = h @ basis
+        else:
+            hz = sp.csr_matrix((hv, (rows, cols)), shape=(k, k)) @ basis
         proj = basis.T @ hz
         mu, vecs = np.linalg.eigh(0.5 * (proj + proj.T))
         mu, vecs = mu[::-1], basis @ vecs[:, ::-1]

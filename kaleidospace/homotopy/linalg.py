@@ -35,6 +35,7 @@ General sparse matrices without sites go to SuperLU, dense ones to LAPACK least 
 from __future__ import annotations
 
 import contextlib
+import contextvars
 from collections import OrderedDict
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -73,10 +74,24 @@ def single_blas_thread() -> Iterator[None]:
     multi-threaded BLAS spends more on waking and synchronising its threads than on the
     arithmetic, badly so on a loaded machine (measured: the projected Hessian at N = 50 takes
     12 ms on one thread and 220 ms on two threads of a busy 2-core machine). The limit is
-    process-wide while it holds (threadpoolctl).
+    process-wide while it holds (threadpoolctl); a block nested in another (in the same
+    thread) changes nothing (entering the limit costs about 0.1 ms, a tenth of a small KKT
+    polish).
     """
-    with _threadpool_controller().limit(limits=1, user_api="blas"):
+    if _ONE_BLAS_THREAD.get():
         yield
+        return
+    token = _ONE_BLAS_THREAD.set(True)
+    try:
+        with _threadpool_controller().limit(limits=1, user_api="blas"):
+            yield
+    finally:
+        _ONE_BLAS_THREAD.reset(token)
+
+
+#: inside a :func:`single_blas_thread` block (of this thread)
+_ONE_BLAS_THREAD: contextvars.ContextVar = contextvars.ContextVar("kaleidospace_one_blas_thread",
+                                                                 default=False)
 
 
 def zigzag_ordering(sites: np.ndarray) -> tuple[np.ndarray, int]:
