@@ -56,7 +56,7 @@ import numpy as np
 from ..errors import ConvergenceError, InvalidInputError
 from ..homotopy.extreme import default_sense, extreme_value
 from ..homotopy.images import InvolutionResult, involution_check
-from ..homotopy.kkt import kkt_dense, kkt_residual, multipliers, projected_hessian
+from ..homotopy.kkt import KKTSolver, kkt_dense, kkt_residual, multipliers, projected_hessian
 from ..homotopy.tracing import TraceCode, TraceOptions, curve_tangent, foot_point, trace_curve
 from ..moduli.configuration import Configuration
 from ..moduli.equations import KaleidocycleEquations
@@ -97,12 +97,22 @@ class KktCurve:
         self.sense = sense
         #: arc coordinates: the gauge hinge coordinates (not c, not the multipliers)
         self.arc_coordinates = np.arange(self.k - 1)
+        self._solver = KKTSolver(self.eq, border=True)
 
     def residual(self, z: np.ndarray) -> np.ndarray:
         return kkt_residual(self.eq, z[: self.k], z[self.k:], self.sense)
 
     def jacobian(self, z: np.ndarray) -> np.ndarray:
         return kkt_dense(self.eq, z[: self.k], z[self.k:])
+
+    def bordered_solve(self, z: np.ndarray, r: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+        """The tracer's bordered system [[K(z), r], [r^T, 0]] u = rhs by the O(N) banded +
+        bordered factorisation of :class:`~kaleidospace.homotopy.kkt.KKTSolver` (r lives on
+        the gauge unknowns x: the arc coordinates are hinge coordinates)."""
+        k = self.k
+        if np.any(r[k:]):
+            raise ValueError("the border of the KKT solver lives on the gauge unknowns only")
+        return self._solver.factor(z[:k], z[k:], 0.0, r[:k], rhs)
 
     def hinges(self, z: np.ndarray) -> np.ndarray:
         return self.eq.split(z[: self.k])[0]
@@ -351,7 +361,8 @@ def trace_extreme_fibre(n: int, orientation: str = "anti", seed: int = 0,
     curve = KktCurve(n, orientation, sense)
     z0 = _start(curve, n, orientation, seed, start)
     tr = trace_curve(curve.residual, curve.jacobian, z0, align=_closure_align(curve),
-                     options=opt, arc_coordinates=curve.arc_coordinates)
+                     options=opt, arc_coordinates=curve.arc_coordinates,
+                     bordered_solve=curve.bordered_solve)
     zs = tr.points
     hinges = np.array([curve.hinges(z) for z in zs])
     closure = align(hinges[-1], hinges[0])
@@ -381,7 +392,8 @@ def distance_to_loop(loop: FibreLoop, cfg: Configuration) -> float:
     t = curve_tangent(curve.jacobian, z, arc_coordinates=curve.arc_coordinates)
     fp = foot_point(curve.residual, curve.jacobian, z, t,
                     lambda zz: distance_mod_o3(curve.hinges(zz), cfg.hinges),
-                    1.5 * loop.options.max_step, loop.options, curve.arc_coordinates)
+                    1.5 * loop.options.max_step, loop.options, curve.arc_coordinates,
+                    bordered_solve=curve.bordered_solve)
     return float(min(fp.distance, d[i]))
 
 

@@ -55,7 +55,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg as la
 from scipy.optimize import minimize_scalar
 
 from ..errors import InvalidInputError
@@ -66,13 +65,17 @@ from .newton import NewtonOptions, newton
 
 __all__ = ["TraceCode", "TraceOptions", "SingularPoint", "TraceResult", "FootPoint",
            "trace_curve", "correct", "curve_tangent", "foot_point", "hinge_orbit", "hinge_align",
-           "CORRECTORS"]
+           "CORRECTORS", "BorderedSolve"]
 
 #: the correctors of :func:`correct` (``"auto"``: bordered for square systems without orbit)
 CORRECTORS = ("auto", "least_squares", "bordered")
 
 Residual = Callable[[np.ndarray], np.ndarray]
 Align = Callable[[np.ndarray, np.ndarray], np.ndarray]
+#: ``solve(y, r, rhs)``: the solution u (n + 1,) of the bordered system
+#: [[J(y), r], [r^T, 0]] u = rhs, e.g. by a structured factorisation (raises
+#: ``numpy.linalg.LinAlgError`` or ``ValueError`` when it cannot)
+BorderedSolve = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 
 
 class TraceCode(StatusCode):
@@ -261,9 +264,12 @@ def _corrector_kind(kind: str, m: int, n: int, orbit) -> str:
 
 def correct(residual: Residual, jacobian: Callable, x_pred: np.ndarray, tangent: np.ndarray,
             options: TraceOptions | None = None, orbit_q: np.ndarray | None = None,
-            arc_coordinates=None) -> tuple[np.ndarray, bool, float]:
+            arc_coordinates=None, *,
+            bordered_solve: BorderedSolve | None = None) -> tuple[np.ndarray, bool, float]:
     """Correct the predicted point ``x_pred`` onto {F = 0} orthogonally to ``tangent`` (in the
-    arc coordinates) and to the orthonormal orbit basis ``orbit_q`` (module docstring).
+    arc coordinates) and to the orthonormal orbit basis ``orbit_q`` (module docstring);
+    ``bordered_solve`` (:data:`BorderedSolve`, bordered corrector only) replaces the dense LU
+    of the bordered matrix.
 
     Returns (y, converged, size of the first update): converged when an update is below
     ``options.corrector_tol * (1 + |y|)`` or max |F(y)| below ``options.residual_tol``,
@@ -274,32 +280,47 @@ def correct(residual: Residual, jacobian: Callable, x_pred: np.ndarray, tangent:
     w = _metric(x_pred.size, arc_coordinates)
     kind = _corrector_kind(opt.corrector, np.asarray(residual(x_pred)).size, x_pred.size,
                            orbit_q)
-    return _correct(residual, jacobian, x_pred, w * tangent, kind, opt, orbit_q)
+    return _correct(residual, jacobian, x_pred, w * tangent, kind, opt, orbit_q,
+                    bordered_solve=bordered_solve)
 
 
 def _correct(residual: Residual, jacobian: Callable, x_pred: np.ndarray, r: np.ndarray,
              kind: str, opt: TraceOptions, orbit_q: np.ndarray | None,
-             max_first: float = float("inf")) -> tuple[np.ndarray, bool, float]:
+             max_first: float = float("inf"),
+             bordered_solve: BorderedSolve | None = None) -> tuple[np.ndarray, bool, float]:
     """:func:`correct` with the border row r = P^T P t and the corrector kind resolved; gives
-    up at once when the first update exceeds ``max_first``."""
+    up at once when the first update exceeds ``max_first``. ``bordered_solve`` (bordered
+    corrector only): the structured solve of the bordered system, instead of a dense LU of
+    the matrix built from ``jacobian``."""
     y, first = x_pred.copy(), float("inf")
+    n = x_pred.size
+    a = rhs = None
     for it in range(opt.max_corrector_iters):
         f = np.asarray(residual(y))
         if it and float(np.max(np.abs(f))) <= opt.residual_tol:
             return y, True, first
-        jy = _dense(jacobian(y))
         offset = -(r @ (y - x_pred))
         if kind == "bordered":
-            a = np.block([[jy, r[:, None]], [r[None, :], np.zeros((1, 1))]])
+            if rhs is None:
+                rhs = np.empty(n + 1)
+            rhs[:n], rhs[n] = -f, offset
             try:
-                dy = la.solve(a, np.append(-f, offset))[:-1]
-            except la.LinAlgError:
+                if bordered_solve is not None:
+                    dy = np.asarray(bordered_solve(y, r, rhs))[:n]
+                else:
+                    if a is None:       # [[J, r], [r^T, 0]], J refilled in place
+                        a = np.zeros((n + 1, n + 1))
+                        a[:n, n] = a[n, :n] = r
+                    a[:n, :n] = _dense(jacobian(y))
+                    dy = np.linalg.solve(a, rhs)[:n]
+            except (np.linalg.LinAlgError, ValueError):
                 return y, False, first
         else:
+            jy = _dense(jacobian(y))
             rows = [jy] + ([orbit_q.T] if orbit_q is not None else []) + [r[None]]
-            rhs = [-f] + ([-(orbit_q.T @ (y - x_pred))] if orbit_q is not None else []) + [
+            rhs_ls = [-f] + ([-(orbit_q.T @ (y - x_pred))] if orbit_q is not None else []) + [
                 [offset]]
-            dy = np.linalg.lstsq(np.vstack(rows), np.concatenate(rhs), rcond=None)[0]
+            dy = np.linalg.lstsq(np.vstack(rows), np.concatenate(rhs_ls), rcond=None)[0]
         if not np.all(np.isfinite(dy)):
             return y, False, first
         y = y + dy
@@ -335,8 +356,8 @@ class _Frame:
             m = np.vstack([j, self.q.T])
         else:
             self.q, m = None, j
-        _, s, vt = np.linalg.svd(m)
-        tan = vt[-1] / np.linalg.norm(w * vt[-1])
+        s, v = _singular_data(m)
+        tan = v / np.linalg.norm(w * v)
         if t_prev is not None and (w * tan) @ t_prev < 0:
             tan = -tan
         self.tangent = tan
@@ -348,6 +369,21 @@ class _Frame:
             if m.shape[0] == n - 1 else 0.0
 
 
+def _singular_data(m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Singular values (descending) of m and the right singular vector of the smallest one.
+    A square m symmetric to round-off (a KKT matrix) by the symmetric eigendecomposition of
+    its symmetric part (singular values |eigenvalues|, the same vectors; about 1.6x cheaper
+    than the SVD), any other m by the SVD."""
+    if m.shape[0] == m.shape[1]:
+        asym = float(np.max(np.abs(m - m.T), initial=0.0))
+        if asym <= 4 * np.finfo(float).eps * float(np.max(np.abs(m), initial=0.0)):
+            lam, vec = np.linalg.eigh(0.5 * (m + m.T))
+            order = np.argsort(-np.abs(lam), kind="stable")
+            return np.abs(lam)[order], vec[:, order[-1]]
+    _, s, vt = np.linalg.svd(m)
+    return s, vt[-1]
+
+
 def _arc(w: np.ndarray, x: np.ndarray, y: np.ndarray, angle: float) -> float:
     chord = float(np.linalg.norm(w * (y - x)))
     return chord * (angle / 2 / np.sin(angle / 2) if angle > 1e-8 else 1.0)
@@ -357,7 +393,8 @@ def trace_curve(residual: Residual, jacobian: Callable, x0: np.ndarray,
                 orbit: Callable[[np.ndarray], np.ndarray] | None = None,
                 align: Align | None = None, direction: np.ndarray | None = None,
                 options: TraceOptions | None = None, newton_kwargs: dict | None = None, *,
-                arc_coordinates=None) -> TraceResult:
+                arc_coordinates=None,
+                bordered_solve: BorderedSolve | None = None) -> TraceResult:
     """Trace the real curve {F = 0} (mod the orbit) through ``x0`` until it closes.
 
     Parameters
@@ -379,6 +416,9 @@ def trace_curve(residual: Residual, jacobian: Callable, x0: np.ndarray,
         Passed to the initial :func:`newton` (e.g. ``row_sites``/``col_sites``).
     arc_coordinates : slice or index array, optional
         The coordinates whose arc length parametrises the curve (default: all).
+    bordered_solve : callable, optional
+        :data:`BorderedSolve`: a structured solve of the bordered corrector's system (e.g. the
+        banded + bordered KKT factorisation), instead of a dense LU of ``jacobian``'s matrix.
 
     Returns
     -------
@@ -402,7 +442,7 @@ def trace_curve(residual: Residual, jacobian: Callable, x0: np.ndarray,
     fr = _Frame(jacobian, orbit, w, x, None if direction is None else w * direction)
     if direction is None and (w * fr.tangent)[np.argmax(np.abs(w * fr.tangent))] < 0:
         fr.tangent, fr.sign = -fr.tangent, -fr.sign
-    walk = _Walk(residual, jacobian, orbit, align, w, opt, kind, x, fr, res0)
+    walk = _Walk(residual, jacobian, orbit, align, w, opt, kind, x, fr, res0, bordered_solve)
     walk.run()
     return walk.result(time.perf_counter() - tic)
 
@@ -411,8 +451,10 @@ class _Walk:
     """The state of one trace (points, tangents, step size) and its step loop."""
 
     def __init__(self, residual, jacobian, orbit, align, w, opt: TraceOptions, kind: str,
-                 x: np.ndarray, fr: _Frame, res0: float):
+                 x: np.ndarray, fr: _Frame, res0: float,
+                 bordered_solve: BorderedSolve | None = None):
         self.residual, self.jacobian, self.orbit, self.align = residual, jacobian, orbit, align
+        self.bordered_solve = bordered_solve
         self.w, self.opt, self.kind = w, opt, kind
         self.x_start, self.x, self.fr = x.copy(), x, fr
         self.points, self.curve_tangents, self.lengths = [x.copy()], [fr.tangent], [0.0]
@@ -457,7 +499,8 @@ class _Walk:
         opt, w, t = self.opt, self.w, self.fr.tangent
         y, ok, first = _correct(self.residual, self.jacobian, self.x + step * t, w * t,
                                 self.kind, opt, self.fr.q,
-                                max_first=0.25 * abs(step) + 10 * opt.corrector_tol)
+                                max_first=0.25 * abs(step) + 10 * opt.corrector_tol,
+                                bordered_solve=self.bordered_solve)
         if not ok:
             return None, 0.0, first
         new = _Frame(self.jacobian, self.orbit, w, y, w * t)
@@ -519,14 +562,15 @@ class _Walk:
 # ------------------------------------------------------------------------- foot points
 def foot_point(residual: Residual, jacobian: Callable, x: np.ndarray, tangent: np.ndarray,
                distance: Callable[[np.ndarray], float], span: float,
-               options: TraceOptions | None = None, arc_coordinates=None) -> FootPoint:
+               options: TraceOptions | None = None, arc_coordinates=None, *,
+               bordered_solve: BorderedSolve | None = None) -> FootPoint:
     """The point of the curve through ``x`` (tangent ``tangent``) within ``span`` of it (in the
     arc coordinates) that minimises ``distance``, by a bounded scalar minimisation over the
     offset s of the corrected points :func:`correct` (x + s t).
 
     The result is exact to about the corrector tolerance, not the step size, when the minimum
     lies inside the window; a window in which the corrector fails everywhere returns ``x``
-    with distance inf.
+    with distance inf. ``bordered_solve``: as in :func:`trace_curve`.
     """
     opt = options or TraceOptions()
     x = np.asarray(x, dtype=float)
@@ -537,7 +581,7 @@ def foot_point(residual: Residual, jacobian: Callable, x: np.ndarray, tangent: n
     def point(s: float) -> np.ndarray | None:
         if s not in cache:
             y, ok, _ = _correct(residual, jacobian, x + s * tangent, w * tangent, kind, opt,
-                                None)
+                                None, bordered_solve=bordered_solve)
             cache[s] = y if ok else None
         return cache[s]
 
