@@ -7,6 +7,15 @@ solved by the SVD :math:`a^T b = U \Sigma V^T`: :math:`Q = V D U^T` with :math:`
 O(3) and :math:`D = \mathrm{diag}(1, 1, \det(V U^T))` for SO(3) (Kabsch 1976; Golub & Van Loan,
 *Matrix Computations*, section 6.4.1).
 
+For O(3), :math:`Q` is the orthogonal factor of the polar decomposition of :math:`b^T a`;
+:func:`align_many` computes it for a whole stack at once by the scaled Newton iteration
+:math:`X \leftarrow (\zeta X + \zeta^{-1} X^{-T})/2` with 3 x 3 cofactor inverses and the
+Frobenius scaling :math:`\zeta = (\|X^{-1}\|_F / \|X\|_F)^{1/2}` (Higham, *Functions of
+Matrices*, 2008, section 8.6), which converges quadratically to the same factor as the SVD and
+is several times cheaper than a batched 3 x 3 SVD; matrices with a condition number above
+:data:`POLAR_MAX_COND` (where the factor is ill determined), or that need the SO(3) correction,
+go through the SVD.
+
 The distance is evaluated as the norm of the aligned difference :math:`\|a Q^T - b\|_F`,
 accurate down to round-off. The closed form :math:`\sqrt{\|a\|^2 + \|b\|^2 - 2\sum\sigma_i}`
 loses half the digits to cancellation (it cannot resolve distances below about
@@ -34,7 +43,14 @@ import numpy as np
 from ..errors import InvalidInputError
 
 __all__ = ["Alignment", "align", "distance_mod_o3", "distance_mod_so3", "align_many",
-           "distances_mod_o3"]
+           "distances_mod_o3", "polar_factors", "POLAR_MAX_COND", "POLAR_MIN_STACK"]
+
+#: largest condition number ||X||_F ||X^-1||_F of a 3 x 3 matrix whose polar factor
+#: :func:`polar_factors` takes from the Newton iteration (above: the SVD)
+POLAR_MAX_COND = 1e6
+#: smallest stack for the Newton iteration of :func:`polar_factors` (below, the batched SVD is
+#: as fast)
+POLAR_MIN_STACK = 64
 
 
 @dataclass(frozen=True)
@@ -88,8 +104,68 @@ def distance_mod_so3(a, b) -> float:
     return align(a, b, proper=True).distance
 
 
+def _cofactors(x: np.ndarray) -> np.ndarray:
+    """Cofactor matrices of a stack (3, 3, M): C_ij = x_{i+1,j+1} x_{i+2,j+2} - x_{i+1,j+2}
+    x_{i+2,j+1} (indices mod 3), so X^{-T} = C / det X."""
+    p, q = [1, 2, 0], [2, 0, 1]
+    a = x[p]
+    b = x[q]
+    return a[:, p] * b[:, q] - a[:, q] * b[:, p]
+
+
+def polar_factors(m) -> tuple[np.ndarray, np.ndarray]:
+    """Orthogonal polar factors of a stack of 3 x 3 matrices (M, 3, 3): Q[k] in O(3) nearest to
+    m[k] (Q = U V^T for m = U S V^T); returns (Q, det Q). Scaled Newton iteration for the
+    matrices with condition number at most :data:`POLAR_MAX_COND` in stacks of at least
+    :data:`POLAR_MIN_STACK`, the SVD for the others (module docstring).
+
+    >>> import numpy as np
+    >>> m = np.random.default_rng(1).normal(size=(100, 3, 3))
+    >>> q, det = polar_factors(m)
+    >>> u, _, vt = np.linalg.svd(m)
+    >>> bool(np.allclose(q, u @ vt, atol=1e-13)), bool(np.all(det == np.sign(np.linalg.det(m))))
+    (True, True)
+    """
+    m = np.asarray(m, dtype=float)
+    q = np.empty_like(m)
+    good = np.zeros(m.shape[0], dtype=bool)
+    if m.shape[0] >= POLAR_MIN_STACK:
+        x = np.moveaxis(m, 0, -1)                           # (3, 3, M)
+        c = _cofactors(x)
+        det = np.einsum("jk,jk->k", x[0], c[0])
+        nx = np.einsum("ijk,ijk->k", x, x)
+        nc = np.einsum("ijk,ijk->k", c, c)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            cond = np.sqrt(nx * nc) / np.abs(det)          # ||X||_F ||X^-1||_F
+        good = np.isfinite(cond) & (cond <= POLAR_MAX_COND)
+        x, c, det, nx, nc = x[..., good], c[..., good], det[good], nx[good], nc[good]
+        for _ in range(40):
+            zeta = (nc / (det * det * nx)) ** 0.25
+            new = 0.5 * (zeta * x + c / (zeta * det))
+            change = float(np.max(np.abs(new - x), initial=0.0))
+            x = new
+            if change < 1e-9:   # quadratic convergence: the last iterate is at round-off
+                break
+            c = _cofactors(x)
+            det = np.einsum("jk,jk->k", x[0], c[0])
+            nx = np.einsum("ijk,ijk->k", x, x)
+            nc = np.einsum("ijk,ijk->k", c, c)
+        else:
+            good[:] = False
+        if good.any():
+            q[good] = np.moveaxis(x, -1, 0)
+    if not good.all():
+        bad = ~good
+        # the SVD of m^T as in align: the same factor where m is singular (not unique there)
+        u, _, vt = np.linalg.svd(np.transpose(m[bad], (0, 2, 1)))
+        q[bad] = np.transpose(vt, (0, 2, 1)) @ np.transpose(u, (0, 2, 1))
+    det = np.einsum("kj,kj->k", q[:, 0], np.cross(q[:, 1], q[:, 2]))
+    return q, np.sign(det)
+
+
 def align_many(stack, b, *, proper: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Align every ``stack[k]`` (M, N, 3) to ``b`` (N, 3) at once (batched SVD).
+    """Align every ``stack[k]`` (M, N, 3) to ``b`` (N, 3) at once (batched polar factors,
+    :func:`polar_factors`).
 
     Returns (q (M, 3, 3), distances (M,), dets (M,)) with ``stack[k] @ q[k].T ~ b``.
     """
@@ -98,17 +174,16 @@ def align_many(stack, b, *, proper: bool = False) -> tuple[np.ndarray, np.ndarra
     if s.ndim != 3 or s.shape[1:] != b.shape or b.ndim != 2 or b.shape[1] != 3:
         raise InvalidInputError(f"align_many needs a stack (M, N, 3) and b (N, 3), got "
                                 f"{s.shape} and {b.shape}")
-    h = np.einsum("kni,nj->kij", s, b)
-    u, _, vt = np.linalg.svd(h)
-    q = np.transpose(vt, (0, 2, 1)) @ np.transpose(u, (0, 2, 1))
-    dets = np.sign(np.linalg.det(q))
+    h = np.tensordot(s, b, axes=([1], [0]))                 # h[k] = stack[k]^T b
+    q, dets = polar_factors(np.transpose(h, (0, 2, 1)))
     if proper:
         flip = dets < 0
         if flip.any():
+            u, _, vt = np.linalg.svd(h[flip])
             d = np.diag([1.0, 1.0, -1.0])
-            q[flip] = np.transpose(vt[flip], (0, 2, 1)) @ d @ np.transpose(u[flip], (0, 2, 1))
+            q[flip] = np.transpose(vt, (0, 2, 1)) @ d @ np.transpose(u, (0, 2, 1))
             dets = np.sign(np.linalg.det(q))
-    diff = np.einsum("kni,kji->knj", s, q) - b[None]
+    diff = s @ np.transpose(q, (0, 2, 1)) - b[None]
     return q, np.sqrt(np.einsum("knj,knj->k", diff, diff)), dets
 
 
