@@ -207,17 +207,23 @@ def orbit_period(configuration: Configuration, equation: str | None = None,
 def flow_orbit(configuration: Configuration, equation: str | None = None, periods: float = 1.0,
                rtol: float = 1e-11, atol: float = 1e-12, rho: float = 1.0,
                samples_per_period: int = 200, t_max: float | None = None,
-               project: bool = False, singular: str = "auto") -> FlowResult:
+               project: bool = False, singular: str = "auto",
+               relabellings: bool = True) -> FlowResult:
     """Find the period (:func:`orbit_period`), integrate ``periods`` periods and report the
     drifts and the distance mod O(3) between the final and the initial state (a new
-    :class:`~kaleidospace.analysis.flows.integrator.FlowResult` with the orbit fields set)."""
+    :class:`~kaleidospace.analysis.flows.integrator.FlowResult` with the orbit fields set).
+
+    ``relabellings``: also find the returns modulo the relabellings n -> n + k, k - n
+    (``period_shift``, ``shift_time`` and the first-return note; 2N targets on the grid
+    instead of one). ``False`` leaves those unset; the period, the orbit and every other field
+    are the same (the period is the least return to the start itself either way)."""
     rtol, atol = check_flow_tolerances(rtol, atol)
     periods = check_positive_float(periods, "periods", maximum=MAX_PERIODS)
     samples_per_period = check_positive_int(samples_per_period, "samples_per_period", 1,
                                             MAX_SAMPLES // int(max(periods, 1)))
     cfg, _ = flow_configuration(configuration)
     pr = orbit_period(cfg, equation, t_max=t_max, rtol=rtol, atol=atol, rho=rho,
-                      singular=singular)
+                      singular=singular, shifts=relabellings, reversals=relabellings)
     notes = []
     if pr.period is None:
         span = pr.t_max

@@ -127,8 +127,9 @@ class OrbitOnLoop(Result):
 def _orbit_on_loop(start: Configuration, equation: str, loop: FibreLoop,
                    loop_to_orbit: bool, sum_kappa: bool) -> tuple[OrbitOnLoop, list]:
     """The flow orbit of ``start`` (one period, 48 samples) against ``loop``; also returns
-    the orbit's configurations."""
-    orbit = flow_orbit(start, equation, samples_per_period=48)
+    the orbit's configurations. Only the period is needed (not the returns modulo
+    relabellings)."""
+    orbit = flow_orbit(start, equation, samples_per_period=48, relabellings=False)
     ocfgs = orbit.configurations()
     o_to_loop = max(distance_to_loop(loop, c) for c in ocfgs[::3])
     picks = loop.configurations[:: max(1, loop.points // 8)]
