@@ -356,7 +356,7 @@ class _Frame:
             m = np.vstack([j, self.q.T])
         else:
             self.q, m = None, j
-        s, v = _singular_data(m)
+        s, v = _singular_data(m, t_prev)
         tan = v / np.linalg.norm(w * v)
         if t_prev is not None and (w * tan) @ t_prev < 0:
             tan = -tan
@@ -369,15 +369,35 @@ class _Frame:
             if m.shape[0] == n - 1 else 0.0
 
 
-def _singular_data(m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _singular_data(m: np.ndarray, p: np.ndarray | None = None
+                   ) -> tuple[np.ndarray, np.ndarray]:
     """Singular values (descending) of m and the right singular vector of the smallest one.
-    A square m symmetric to round-off (a KKT matrix) by the symmetric eigendecomposition of
-    its symmetric part (singular values |eigenvalues|, the same vectors; about 1.6x cheaper
-    than the SVD), any other m by the SVD."""
-    if m.shape[0] == m.shape[1]:
+
+    A square m symmetric to round-off (a KKT matrix) has the singular values |eigenvalues| of
+    its symmetric part (``eigvalsh``); its kernel vector (the eigenvector of the smallest
+    |eigenvalue|, up to scale) is then the solution t of the bordered system
+    [[m, p], [p^T, 0]] [t; mu] = [0; 1] for the previous tangent p: its error is
+    O(kernel value / gap), the accuracy of the eigenvector itself. Together about 2.5x
+    cheaper than the SVD. Without p, or when that solve fails, the eigenvector of ``eigh``;
+    any other m by the SVD.
+    """
+    n = m.shape[0]
+    if n == m.shape[1]:
         asym = float(np.max(np.abs(m - m.T), initial=0.0))
         if asym <= 4 * np.finfo(float).eps * float(np.max(np.abs(m), initial=0.0)):
-            lam, vec = np.linalg.eigh(0.5 * (m + m.T))
+            sym = 0.5 * (m + m.T)
+            if p is not None:
+                a = np.zeros((n + 1, n + 1))
+                a[:n, :n], a[:n, n], a[n, :n] = sym, p, p
+                rhs = np.zeros(n + 1)
+                rhs[n] = 1.0
+                try:
+                    v = np.linalg.solve(a, rhs)[:n]
+                except np.linalg.LinAlgError:
+                    v = None
+                if v is not None and np.all(np.isfinite(v)):
+                    return np.sort(np.abs(np.linalg.eigvalsh(sym)))[::-1], v
+            lam, vec = np.linalg.eigh(sym)
             order = np.argsort(-np.abs(lam), kind="stable")
             return np.abs(lam)[order], vec[:, order[-1]]
     _, s, vt = np.linalg.svd(m)
