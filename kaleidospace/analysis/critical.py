@@ -151,9 +151,13 @@ class _Kkt:
         eye_m = np.eye(m)
         self.hessians = np.stack([hessian_of_lagrangian(eq, eye_m[i]).toarray()
                                   for i in range(m)])
+        # the same coefficients as matrices for one matrix-vector product each (tensordot's
+        # reshaping costs more than the product at these sizes)
+        self._jd_flat = self.jd.reshape(k, m * k)
+        self._h_flat = self.hessians.reshape(m, k * k)
 
     def jacobian(self, x: np.ndarray) -> np.ndarray:
-        return self.j0 + np.tensordot(x, self.jd, axes=1)
+        return self.j0 + (x @ self._jd_flat).reshape(self.j0.shape)
 
     def residual(self, z: np.ndarray) -> np.ndarray:
         k = self.k
@@ -165,7 +169,7 @@ class _Kkt:
 
     def matrix(self, z: np.ndarray) -> np.ndarray:
         k = self.k
-        h = np.tensordot(z[k:], self.hessians, axes=1)
+        h = (z[k:] @ self._h_flat).reshape(k, k)
         j = self.jacobian(z[:k])
         m = j.shape[0]
         out = np.zeros((k + m, k + m))
