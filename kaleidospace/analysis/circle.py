@@ -49,12 +49,13 @@ True
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import ConvergenceError, InvalidInputError
-from ..homotopy.extreme import default_sense, extreme_value
+from ..homotopy.extreme import ExtremeResult, default_sense, extreme_value
 from ..homotopy.images import InvolutionResult, involution_check
 from ..homotopy.kkt import KKTSolver, kkt_dense, kkt_residual, multipliers, projected_hessian
 from ..homotopy.tracing import TraceCode, TraceOptions, curve_tangent, foot_point, trace_curve
@@ -400,7 +401,8 @@ def distance_to_loop(loop: FibreLoop, cfg: Configuration) -> float:
 # ------------------------------------------------------------------------------- the test
 def circle_test(n: int, orientation: str = "anti", starts: int = 4, seed: int = 0,
                 tol: float = 1e-6, c_tol: float = 1e-9, involution: bool = True,
-                options: TraceOptions | None = None) -> CircleTestResult:
+                options: TraceOptions | None = None,
+                extremes: Mapping[int, ExtremeResult] | None = None) -> CircleTestResult:
     r"""Conjecture 1: trace the extreme fibre and put independent extreme points on it.
 
     The loop is traced from an extreme point found with the master seed
@@ -412,6 +414,10 @@ def circle_test(n: int, orientation: str = "anti", starts: int = 4, seed: int = 
     :func:`kaleidospace.homotopy.images.involution_check` on the loop points, with the
     independent extreme of the target space measured against the image of the loop by
     :func:`distance_to_loop`.
+
+    ``extremes``: results of ``extreme_value(n, orientation, starts=2, seed=k)`` the caller
+    already has, by seed k; those with k in ``range(starts)`` are used instead of recomputing
+    them (the result is the same).
     """
     t0 = time.perf_counter()
     n = check_n(n, 6)
@@ -421,6 +427,7 @@ def circle_test(n: int, orientation: str = "anti", starts: int = 4, seed: int = 
     tol = check_tolerance(tol, "tol", MAX_TOL)
     c_tol = check_tolerance(c_tol, "c_tol", MAX_TOL)
     sense = default_sense(n, orientation)
+    known = _known_extremes(extremes, n, orientation, sense)
     first = extreme_value(n, orientation, starts=2, seed=TRACE_SEED_OFFSET + seed, sense=sense)
     if first.configuration is None:
         raise ConvergenceError(f"no extreme point of M_{n} ({orientation}) to trace from: "
@@ -431,7 +438,7 @@ def circle_test(n: int, orientation: str = "anti", starts: int = 4, seed: int = 
     dists, cs = [], []
     found = on = 0
     for k in range(int(starts)):
-        r = extreme_value(n, orientation, starts=2, seed=k)
+        r = known[k] if k in known else extreme_value(n, orientation, starts=2, seed=k)
         cs.append(float(r.c_star))
         if not (abs(r.c_star - loop.c) < c_tol and r.residual < 1e-10):
             dists.append(float("nan"))
@@ -455,6 +462,20 @@ def circle_test(n: int, orientation: str = "anti", starts: int = 4, seed: int = 
         message="; ".join(failed), seed=seed,
         method="trace_extreme_fibre + independent extreme_value points (distance_to_loop)"
                + (" + involution_check" if inv is not None else ""))
+
+
+def _known_extremes(extremes: Mapping[int, ExtremeResult] | None, n: int, orientation: str,
+                    sense: int) -> dict[int, ExtremeResult]:
+    """The caller's extreme_value(n, orientation, starts=2, seed=k) results, checked."""
+    out = {}
+    for k, r in (extremes or {}).items():
+        if not (isinstance(r, ExtremeResult) and r.n == n and r.orientation == orientation
+                and r.sense == sense and r.starts == 2 and r.seed == k and r.digits == 16):
+            raise InvalidInputError(f"extremes[{k!r}] must be extreme_value({n}, "
+                                    f"{orientation!r}, starts=2, seed={k!r}), got "
+                                    f"{type(r).__name__}")
+        out[int(k)] = r
+    return out
 
 
 def _failures(loop: FibreLoop, found: int, on: int, inv: InvolutionResult | None) -> list[str]:

@@ -597,12 +597,18 @@ def foot_point(residual: Residual, jacobian: Callable, x: np.ndarray, tangent: n
     w = _metric(x.size, arc_coordinates)
     kind = _corrector_kind(opt.corrector, np.asarray(residual(x)).size, x.size, None)
     cache: dict[float, np.ndarray | None] = {}
+    found: dict[float, np.ndarray] = {0.0: x}      # corrected points (x is on the curve)
 
     def point(s: float) -> np.ndarray | None:
         if s not in cache:
-            y, ok, _ = _correct(residual, jacobian, x + s * tangent, w * tangent, kind, opt,
-                                None, bordered_solve=bordered_solve)
+            # start from the corrected point of the nearest offset moved along the tangent: it
+            # lies on the same hyperplane r.(y - x - s t) = 0 as x + s t, nearer the curve
+            near = min(found, key=lambda u: abs(u - s))
+            y, ok, _ = _correct(residual, jacobian, found[near] + (s - near) * tangent,
+                                w * tangent, kind, opt, None, bordered_solve=bordered_solve)
             cache[s] = y if ok else None
+            if ok:
+                found[s] = y
         return cache[s]
 
     def objective(s: float) -> float:

@@ -222,7 +222,8 @@ def anti_fibre_evidence(n: int, seed: int) -> AntiFibreEvidence:
     if ext.configuration is None:
         raise InvalidInputError(f"no anti-oriented extreme for N = {n}: {ext.message}")
     cfg = ext.configuration
-    ct = _part(problems, "circle", lambda: circle_test(n, "anti", starts=2, seed=seed))
+    ct = _part(problems, "circle", lambda: circle_test(n, "anti", starts=2, seed=seed,
+                                                       extremes={seed: ext}))
     cfgs = ct.loop.configurations if ct is not None else []
     plus = _part(problems, "dims_plus", lambda: local_dimensions(cfg, seed=seed))
     minus = _part(problems, "dims_minus", lambda: local_dimensions(cfg.involution(), seed=seed))
