@@ -30,7 +30,7 @@ from ...homotopy.tracing import TraceOptions, hinge_align, hinge_orbit, trace_cu
 from ...moduli.configuration import Configuration
 from ...moduli.equations import KaleidocycleEquations
 from ...moduli.gauge import to_gauge
-from ...moduli.validation import check_positive_int
+from ...moduli.validation import check_positive_float, check_positive_int
 from ...numerics.alignment import distances_mod_o3
 from ...numerics.hinges import orbit_basis
 from ...numerics.rank import column_space, null_space
@@ -89,21 +89,33 @@ class OrbitComparison(Result):
 
 
 def compare_flows(configuration: Configuration, samples: int = 24, rtol: float = 1e-11,
-                  atol: float = 1e-12, t_max: float | None = None) -> OrbitComparison:
+                  atol: float = 1e-12, t_max: float | None = None,
+                  mkdv_period: float | None = None) -> OrbitComparison:
     """Compare the mKdV and the sine-Gordon motions of an oriented Kaleidocycle (paper,
     sec:motion_kaleidocycle and conjecture item 3): velocities mod the orbit directions, and the
-    orbits as sets mod O(3). The sine-Gordon w uses the gauge sum sin w_n = 0."""
+    orbits as sets mod O(3). The sine-Gordon w uses the gauge sum sin w_n = 0.
+
+    ``mkdv_period``: the period of the mKdV orbit when the caller already has it from
+    :func:`~kaleidospace.analysis.flows.orbits.orbit_period` with the same ``t_max``, ``rtol``
+    and ``atol`` (e.g. :func:`~kaleidospace.analysis.flows.orbits.flow_orbit`'s); it is then not
+    computed again."""
     rtol, atol = check_flow_tolerances(rtol, atol)
     samples = check_positive_int(samples, "samples", 1, 100_000)
+    if mkdv_period is not None:
+        mkdv_period = check_positive_float(mkdv_period, "mkdv_period")
     cfg, c = flow_configuration(configuration)
     if cfg.orientation != "oriented":
         raise InvalidInputError("compare_flows needs an oriented configuration")
     total = float(np.sum(flow_velocity(cfg, "mkdv").kappa))
-    pm = orbit_period(cfg, "mkdv", t_max=t_max, rtol=rtol, atol=atol, shifts=False,
-                      reversals=False)
+    if mkdv_period is None:
+        pm = orbit_period(cfg, "mkdv", t_max=t_max, rtol=rtol, atol=atol, shifts=False,
+                          reversals=False)
+        mkdv_period, mkdv_span = pm.period, pm.t_max
+    else:
+        mkdv_span = mkdv_period
     ps = orbit_period(cfg, "sine-gordon", t_max=t_max, rtol=rtol, atol=atol, shifts=False,
                       reversals=False, singular="gauge")
-    res_m = integrate_flow(cfg, "mkdv", t_final=pm.period or pm.t_max, n_samples=samples + 1,
+    res_m = integrate_flow(cfg, "mkdv", t_final=mkdv_period or mkdv_span, n_samples=samples + 1,
                            rtol=rtol, atol=atol)
     res_s = integrate_flow(cfg, "sine-gordon", t_final=ps.period or ps.t_max,
                            n_samples=4 * samples + 1, rtol=rtol, atol=atol, singular="gauge")
@@ -115,14 +127,14 @@ def compare_flows(configuration: Configuration, samples: int = 24, rtol: float =
         angles.append(_angle(vm, vs))
         ratios.append(float(np.linalg.norm(vs) / np.linalg.norm(vm)))
     hausdorff = None
-    if pm.period is not None and ps.period is not None:
-        dense_m = integrate_flow(cfg, "mkdv", t_final=pm.period, n_samples=4 * samples + 1,
+    if mkdv_period is not None and ps.period is not None:
+        dense_m = integrate_flow(cfg, "mkdv", t_final=mkdv_period, n_samples=4 * samples + 1,
                                  rtol=rtol, atol=atol).hinges
         d1 = max(float(distances_mod_o3(res_s.hinges, a).min()) for a in res_m.hinges)
         d2 = max(float(distances_mod_o3(dense_m, a).min()) for a in res_s.hinges[::4])
         hausdorff = float(max(d1, d2))
     return OrbitComparison(
-        cfg.n, c, total, angles, ratios, hausdorff, (pm.period, ps.period), samples,
+        cfg.n, c, total, angles, ratios, hausdorff, (mkdv_period, ps.period), samples,
         status=Status.SUCCESS if hausdorff is not None else Status.PARTIAL,
         message="" if hausdorff is not None else "a period was not found: no Hausdorff distance",
         method="velocities mod orbit directions; sampled Hausdorff mod O(3) (grid: 4x denser on "

@@ -270,12 +270,17 @@ def oriented_fibre_evidence(n: int, seed: int) -> OrientedFibreEvidence:
         raise InvalidInputError(f"no oriented extreme for N = {n}: {ext.message}")
     cfg = ext.configuration
     dims = _part(problems, "dims", lambda: local_dimensions(cfg, seed=seed))
-    loop = _part(problems, "mkdv", lambda: trace_extreme_fibre(n, "oriented", seed=seed))
+    # traced from ext's configuration: trace_extreme_fibre's own start would be this very
+    # extreme_value(n, "oriented", starts=2, seed=seed)
+    loop = _part(problems, "mkdv", lambda: trace_extreme_fibre(n, "oriented", seed=seed,
+                                                                start=cfg))
     mk = ocfgs = None
     if loop is not None:
         both = _part(problems, "mkdv", lambda: _orbit_on_loop(cfg, "mkdv", loop, False, True))
         mk, ocfgs = both if both is not None else (None, None)
-    cmp = _part(problems, "compare", lambda: compare_flows(cfg, samples=8))
+    # the mKdV period of the orbit above (the same orbit_period call) is not computed again
+    cmp = _part(problems, "compare", lambda: compare_flows(
+        cfg, samples=8, mkdv_period=mk.period if mk is not None else None))
     energy = twists = None
     if ocfgs:
         energy = _part(problems, "energies", lambda: energy_variation(
