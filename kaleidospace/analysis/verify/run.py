@@ -105,6 +105,22 @@ def _generic_c(ns: list[int], ext: dict) -> dict[tuple[int, str], float]:
     return out
 
 
+#: rough seconds per unit of N of each kind of phase-2 item (measured on N = 6..20, one BLAS
+#: thread): the order in which ``_longest_first`` submits them
+_ITEM_COST_PER_N = {"anti_fibre": 0.2, "oriented_fibre": 0.12, "critical": 0.07,
+                   "image": 0.03, "small_n": 0.3, "table.fibre": 0.02}
+
+
+def _longest_first(items: Sequence[SweepItem]) -> list[SweepItem]:
+    """The items in decreasing order of their estimated cost (``_ITEM_COST_PER_N`` x N),
+    so that the last items a pool of workers runs are short ones (the sweep's results do not
+    depend on the order: every item's seed is derived from its identity)."""
+    def cost(it: SweepItem) -> float:
+        kind = it.params.get("check", it.kind)
+        return _ITEM_COST_PER_N.get(kind, 0.05) * int(it.n or 0)
+    return sorted(items, key=cost, reverse=True)
+
+
 def _check_items(ns: list[int], small_n: Sequence[int], small_n_starts: int,
                  quick: bool) -> list[SweepItem]:
     items: list[SweepItem] = []
@@ -237,8 +253,8 @@ def verify(ns: Iterable[int], *, seed: int = 0, workers: int | None = None,
                                  {"starts": 6, "samples": 2, "keep_points": True})
                        for key, c in generic_c.items()]
         generic_c = {(k[0], k[1]): c for k, c in generic_c.items() if k[1] != "anti0"}
-        sw2 = run_sweep(_check_items(ns, small_n, small_n_starts, quick) + fibre_items,
-                        desc="verify: claims", **common)
+        sw2 = run_sweep(_longest_first(_check_items(ns, small_n, small_n_starts, quick)
+                                      + fibre_items), desc="verify: claims", **common)
     checks, rows = _read(sw2)
     verdicts = _verdicts(ns, small_n, quick, ext, checks, rows, generic_c, seed)
     params = {"ns": ns, "small_n": list(small_n), "small_n_starts": small_n_starts,
