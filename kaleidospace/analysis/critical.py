@@ -122,8 +122,9 @@ SAME_POINT_TOL = 1e-6
 DEGENERATE_C_TOL = 1e-6
 #: Newton options of the KKT solve from a start
 KKT_OPTIONS = NewtonOptions(atol=1e-13, max_iters=40, stagnation_window=8)
-#: options of the pseudo-arclength trace of a critical circle (KKT solutions, gauge)
-TRACE_OPTIONS = TraceOptions.preset("fast")
+#: options of the pseudo-arclength trace of a critical circle (KKT solutions, gauge); only the
+#: points are used, so the tracer skips the singular values of the KKT matrix
+TRACE_OPTIONS = dataclasses.replace(TraceOptions.preset("fast"), singular_values=False)
 
 
 # ---------------------------------------------------------------------------- the KKT solve

@@ -106,6 +106,9 @@ class TraceOptions:
     ``corrector`` one of :data:`CORRECTORS`. After an accepted step the step length grows by
     ``step_growth`` (up to ``max_step``) when the first corrector update was below
     ``growth_tol`` times the step and the tangent turned by less than half ``max_angle``.
+    ``singular_values=False`` skips the singular values of [J; O^T] where the tangent does not
+    need them (a symmetric square J with a previous tangent): ``sigma_min`` and ``kernel_sv``
+    are nan there and no ``sigma_min_dip`` is detected; for callers that want the curve only.
     """
 
     initial_step: float = 0.05
@@ -122,6 +125,7 @@ class TraceOptions:
     corrector: str = "auto"
     step_growth: float = 1.5
     growth_tol: float = 0.01
+    singular_values: bool = True
 
     def __post_init__(self) -> None:
         if self.corrector not in CORRECTORS:
@@ -341,14 +345,14 @@ def curve_tangent(jacobian: Callable, x: np.ndarray, orbit=None, arc_coordinates
     at x: the right singular vector of [J; O^T] of its smallest singular value, oriented like
     ``previous`` (in the arc coordinates) when given."""
     x = np.asarray(x, dtype=float)
-    return _Frame(jacobian, orbit, _metric(x.size, arc_coordinates), x, previous).tangent
+    return _Frame(jacobian, orbit, _metric(x.size, arc_coordinates), x, previous, False).tangent
 
 
 class _Frame:
     """Tangent data at a point: orbit basis q, unit tangent, sigma_min, kernel sv, det sign."""
 
     def __init__(self, jacobian: Callable, orbit, w: np.ndarray, x: np.ndarray,
-                 t_prev: np.ndarray | None):
+                 t_prev: np.ndarray | None, values: bool = True):
         n = x.size
         j = _dense(jacobian(x))
         if orbit is not None:
@@ -356,21 +360,24 @@ class _Frame:
             m = np.vstack([j, self.q.T])
         else:
             self.q, m = None, j
-        s, v = _singular_data(m, t_prev)
+        s, v = _singular_data(m, t_prev, values)
         tan = v / np.linalg.norm(w * v)
         if t_prev is not None and (w * tan) @ t_prev < 0:
             tan = -tan
         self.tangent = tan
-        padded = np.concatenate([s, np.zeros(max(n - s.size, 0))])
-        self.sigma_min = float(padded[n - 2]) if n >= 2 else 0.0
-        self.kernel_sv = float(padded[n - 1])
+        if s is None:
+            self.sigma_min = self.kernel_sv = float("nan")
+        else:
+            padded = np.concatenate([s, np.zeros(max(n - s.size, 0))])
+            self.sigma_min = float(padded[n - 2]) if n >= 2 else 0.0
+            self.kernel_sv = float(padded[n - 1])
         # det [M; t^T] is defined when M has n - 1 rows (a curve cut out by square data)
         self.sign = float(np.sign(np.linalg.det(np.vstack([m, tan])))) \
             if m.shape[0] == n - 1 else 0.0
 
 
-def _singular_data(m: np.ndarray, p: np.ndarray | None = None
-                   ) -> tuple[np.ndarray, np.ndarray]:
+def _singular_data(m: np.ndarray, p: np.ndarray | None = None, values: bool = True
+                   ) -> tuple[np.ndarray | None, np.ndarray]:
     """Singular values (descending) of m and the right singular vector of the smallest one.
 
     A square m symmetric to round-off (a KKT matrix) has the singular values |eigenvalues| of
@@ -379,7 +386,8 @@ def _singular_data(m: np.ndarray, p: np.ndarray | None = None
     [[m, p], [p^T, 0]] [t; mu] = [0; 1] for the previous tangent p: its error is
     O(kernel value / gap), the accuracy of the eigenvector itself. Together about 2.5x
     cheaper than the SVD. Without p, or when that solve fails, the eigenvector of ``eigh``;
-    any other m by the SVD.
+    any other m by the SVD. ``values=False``: the singular values (None) are not computed
+    where the kernel vector does not need them.
     """
     n = m.shape[0]
     if n == m.shape[1]:
@@ -396,6 +404,8 @@ def _singular_data(m: np.ndarray, p: np.ndarray | None = None
                 except np.linalg.LinAlgError:
                     v = None
                 if v is not None and np.all(np.isfinite(v)):
+                    if not values:
+                        return None, v
                     return np.sort(np.abs(np.linalg.eigvalsh(sym)))[::-1], v
             lam, vec = np.linalg.eigh(sym)
             order = np.argsort(-np.abs(lam), kind="stable")
@@ -523,7 +533,7 @@ class _Walk:
                                 bordered_solve=self.bordered_solve)
         if not ok:
             return None, 0.0, first
-        new = _Frame(self.jacobian, self.orbit, w, y, w * t)
+        new = _Frame(self.jacobian, self.orbit, w, y, w * t, opt.singular_values)
         angle = float(np.arccos(np.clip((w * new.tangent) @ t, -1.0, 1.0)))
         if angle > opt.max_angle and not closing:
             return None, angle, first
