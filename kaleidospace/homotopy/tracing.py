@@ -23,6 +23,13 @@ steps, turning angles and closure distances are measured in them. The step lengt
 corrector's convergence and the turning angle. Alternatively the orbit is quotiented out by a
 gauge (``KaleidocycleEquations(gauge=True)``) and ``orbit`` is ``None``.
 
+For a square J symmetric to round-off (a KKT matrix) the singular values are the
+|eigenvalues| (``eigvalsh``) and the kernel vector the solution of the bordered system
+:math:`[[J, p], [p^T, 0]] [t; \mu] = [0; 1]` with the previous tangent p (the same vector to
+O(kernel value / gap), at a fraction of the SVD's cost); the bordered corrector's system can
+be solved by a structured factorisation (``bordered_solve``, e.g. the banded + bordered KKT
+solver of :class:`kaleidospace.homotopy.kkt.KKTSolver`) instead of a dense LU.
+
 Singular points (bifurcations, nodes) show as a sign change of :math:`\det [M; t^T]` between
 consecutive points (when M has n - 1 rows; the tangent orientation is kept by continuity;
 Allgower & Georg 2003, section 8.1) and as a dip of the smallest non-kernel singular value
@@ -185,8 +192,10 @@ class TraceResult(Result):
     seconds: float
     corrector: str
     options: TraceOptions = field(default_factory=TraceOptions)
-    method: str = field(default="pseudo-arclength (tangent from the SVD kernel, corrector "
-                                "orthogonal to the tangent and the orbit)", kw_only=True)
+    method: str = field(default="pseudo-arclength (tangent: the kernel vector of [J; O^T] "
+                                "from the SVD, or for a symmetric square J from the bordered "
+                                "system with the previous tangent; corrector orthogonal to "
+                                "the tangent and the orbit)", kw_only=True)
 
     derived = ("closed", "n_points", "min_sigma_min")
 
