@@ -4,10 +4,11 @@ Runs verify's phase-2 check items (``anti_fibre``, ``oriented_fibre``, ``critica
 with the seeds the sweep gives them (master seed 0) in one process on one BLAS thread, first
 from this checkout, then (``--baseline PATH``) from a second checkout put first on PYTHONPATH
 (e.g. ``git worktree add /tmp/base ccc80ff`` for the commit before the verify speed-ups). It
-prints the seconds per check and item kind, the ratio baseline / this, and the largest
-differences of the results' numbers (``kaleidospace.results.to_jsonable``, timings left out):
-the speed-ups must not change any result beyond round-off. The load (``uptime``) is printed with
-the numbers, since the machine is shared; both checkouts run in the same minutes.
+prints the CPU seconds (``time.process_time``: less sensitive than wall time to the other
+work on a shared machine) and the wall seconds per check, the ratio baseline / this, and the
+largest differences of the results' numbers (``kaleidospace.results.to_jsonable``, timings
+left out; a field only one side has is listed as 'only in one'): the speed-ups must not change
+any result beyond round-off. The load (``uptime``) is printed with the numbers.
 
 Run:  OPENBLAS_NUM_THREADS=1 python benchmarks/bench_verify_items.py --n 13:20 \\
           [--baseline /tmp/base] [--checks anti_fibre,critical]
@@ -38,10 +39,11 @@ res = {}
 for it in _check_items(list(range(lo, hi + 1)), [], 1, False):
     if it.params["check"] not in checks:
         continue
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     r = verify_task(it, item_seed(0, it))
     key = f"{it.params['check']}:{it.n}:{it.orientation}"
-    res[key] = {"seconds": time.perf_counter() - t, "result": to_jsonable(r)}
+    res[key] = {"seconds": time.perf_counter() - t, "cpu_seconds": time.process_time() - c,
+                "result": to_jsonable(r)}
 json.dump(res, open(out, "w"), default=str)
 """
 
@@ -106,14 +108,16 @@ def main() -> None:
         results[name] = _run(root, lo, hi, args.checks)
     this = results["this"]
     base = results.get("baseline")
-    print(f"\nseconds per check, N = {lo}..{hi} (in process, one BLAS thread)  [{_uptime()}]")
+    print(f"\nCPU (wall) seconds per check, N = {lo}..{hi} (in process, one BLAS thread)  "
+          f"[{_uptime()}]")
     for check in args.checks.split(","):
         keys = [k for k in this if k.startswith(check + ":")]
-        t = sum(this[k]["seconds"] for k in keys)
-        line = f"  {check:15s} {len(keys):3d} items  this {t:7.2f} s"
-        if base is not None:
-            tb = sum(base[k]["seconds"] for k in keys if k in base)
-            line += f"  baseline {tb:7.2f} s  ratio {tb / t:5.2f}" if t else ""
+        t, tw = (sum(this[k][f] for k in keys) for f in ("cpu_seconds", "seconds"))
+        line = f"  {check:15s} {len(keys):3d} items  this {t:7.2f} ({tw:7.2f}) s"
+        if base is not None and t:
+            tb, tbw = (sum(base[k][f] for k in keys if k in base)
+                       for f in ("cpu_seconds", "seconds"))
+            line += f"  baseline {tb:7.2f} ({tbw:7.2f}) s  ratio {tb / t:5.2f}"
         print(line)
     if base is None:
         return
@@ -121,10 +125,14 @@ def main() -> None:
     for k in this:
         if k in base:
             worst += [(d, k + p) for p, d in _differences(base[k]["result"], this[k]["result"])]
-    worst.sort(reverse=True)
+    other = sorted({where.split(":", 1)[1].split("/", 1)[-1] for d, where in worst
+                    if d == math.inf})
+    worst = sorted((w for w in worst if w[0] != math.inf), reverse=True)
     print(f"\nlargest result differences (of {len(worst)} differing numbers):")
     for d, where in worst[:8]:
         print(f"  {d:.3g}  {where}")
+    if other:
+        print("fields that differ otherwise (only in one, or not numbers):", ", ".join(other))
 
 
 if __name__ == "__main__":
