@@ -122,8 +122,9 @@ SAME_POINT_TOL = 1e-6
 DEGENERATE_C_TOL = 1e-6
 #: Newton options of the KKT solve from a start
 KKT_OPTIONS = NewtonOptions(atol=1e-13, max_iters=40, stagnation_window=8)
-#: options of the pseudo-arclength trace of a critical circle (KKT solutions, gauge)
-TRACE_OPTIONS = TraceOptions.preset("fast")
+#: options of the pseudo-arclength trace of a critical circle (KKT solutions, gauge); only the
+#: points are used, so the tracer skips the singular values of the KKT matrix
+TRACE_OPTIONS = dataclasses.replace(TraceOptions.preset("fast"), singular_values=False)
 
 
 # ---------------------------------------------------------------------------- the KKT solve
@@ -151,9 +152,13 @@ class _Kkt:
         eye_m = np.eye(m)
         self.hessians = np.stack([hessian_of_lagrangian(eq, eye_m[i]).toarray()
                                   for i in range(m)])
+        # the same coefficients as matrices for one matrix-vector product each (tensordot's
+        # reshaping costs more than the product at these sizes)
+        self._jd_flat = self.jd.reshape(k, m * k)
+        self._h_flat = self.hessians.reshape(m, k * k)
 
     def jacobian(self, x: np.ndarray) -> np.ndarray:
-        return self.j0 + np.tensordot(x, self.jd, axes=1)
+        return self.j0 + (x @ self._jd_flat).reshape(self.j0.shape)
 
     def residual(self, z: np.ndarray) -> np.ndarray:
         k = self.k
@@ -165,7 +170,7 @@ class _Kkt:
 
     def matrix(self, z: np.ndarray) -> np.ndarray:
         k = self.k
-        h = np.tensordot(z[k:], self.hessians, axes=1)
+        h = (z[k:] @ self._h_flat).reshape(k, k)
         j = self.jacobian(z[:k])
         m = j.shape[0]
         out = np.zeros((k + m, k + m))

@@ -23,6 +23,13 @@ steps, turning angles and closure distances are measured in them. The step lengt
 corrector's convergence and the turning angle. Alternatively the orbit is quotiented out by a
 gauge (``KaleidocycleEquations(gauge=True)``) and ``orbit`` is ``None``.
 
+For a square J symmetric to round-off (a KKT matrix) the singular values are the
+|eigenvalues| (``eigvalsh``) and the kernel vector the solution of the bordered system
+:math:`[[J, p], [p^T, 0]] [t; \mu] = [0; 1]` with the previous tangent p (the same vector to
+O(kernel value / gap), at a fraction of the SVD's cost); the bordered corrector's system can
+be solved by a structured factorisation (``bordered_solve``, e.g. the banded + bordered KKT
+solver of :class:`kaleidospace.homotopy.kkt.KKTSolver`) instead of a dense LU.
+
 Singular points (bifurcations, nodes) show as a sign change of :math:`\det [M; t^T]` between
 consecutive points (when M has n - 1 rows; the tangent orientation is kept by continuity;
 Allgower & Georg 2003, section 8.1) and as a dip of the smallest non-kernel singular value
@@ -55,7 +62,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg as la
 from scipy.optimize import minimize_scalar
 
 from ..errors import InvalidInputError
@@ -66,13 +72,17 @@ from .newton import NewtonOptions, newton
 
 __all__ = ["TraceCode", "TraceOptions", "SingularPoint", "TraceResult", "FootPoint",
            "trace_curve", "correct", "curve_tangent", "foot_point", "hinge_orbit", "hinge_align",
-           "CORRECTORS"]
+           "CORRECTORS", "BorderedSolve"]
 
 #: the correctors of :func:`correct` (``"auto"``: bordered for square systems without orbit)
 CORRECTORS = ("auto", "least_squares", "bordered")
 
 Residual = Callable[[np.ndarray], np.ndarray]
 Align = Callable[[np.ndarray, np.ndarray], np.ndarray]
+#: ``solve(y, r, rhs)``: the solution u (n + 1,) of the bordered system
+#: [[J(y), r], [r^T, 0]] u = rhs, e.g. by a structured factorisation (raises
+#: ``numpy.linalg.LinAlgError`` or ``ValueError`` when it cannot)
+BorderedSolve = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 
 
 class TraceCode(StatusCode):
@@ -103,6 +113,9 @@ class TraceOptions:
     ``corrector`` one of :data:`CORRECTORS`. After an accepted step the step length grows by
     ``step_growth`` (up to ``max_step``) when the first corrector update was below
     ``growth_tol`` times the step and the tangent turned by less than half ``max_angle``.
+    ``singular_values=False`` skips the singular values of [J; O^T] where the tangent does not
+    need them (a symmetric square J with a previous tangent): ``sigma_min`` and ``kernel_sv``
+    are nan there and no ``sigma_min_dip`` is detected; for callers that want the curve only.
     """
 
     initial_step: float = 0.05
@@ -119,6 +132,7 @@ class TraceOptions:
     corrector: str = "auto"
     step_growth: float = 1.5
     growth_tol: float = 0.01
+    singular_values: bool = True
 
     def __post_init__(self) -> None:
         if self.corrector not in CORRECTORS:
@@ -178,8 +192,10 @@ class TraceResult(Result):
     seconds: float
     corrector: str
     options: TraceOptions = field(default_factory=TraceOptions)
-    method: str = field(default="pseudo-arclength (tangent from the SVD kernel, corrector "
-                                "orthogonal to the tangent and the orbit)", kw_only=True)
+    method: str = field(default="pseudo-arclength (tangent: the kernel vector of [J; O^T] "
+                                "from the SVD, or for a symmetric square J from the bordered "
+                                "system with the previous tangent; corrector orthogonal to "
+                                "the tangent and the orbit)", kw_only=True)
 
     derived = ("closed", "n_points", "min_sigma_min")
 
@@ -261,9 +277,12 @@ def _corrector_kind(kind: str, m: int, n: int, orbit) -> str:
 
 def correct(residual: Residual, jacobian: Callable, x_pred: np.ndarray, tangent: np.ndarray,
             options: TraceOptions | None = None, orbit_q: np.ndarray | None = None,
-            arc_coordinates=None) -> tuple[np.ndarray, bool, float]:
+            arc_coordinates=None, *,
+            bordered_solve: BorderedSolve | None = None) -> tuple[np.ndarray, bool, float]:
     """Correct the predicted point ``x_pred`` onto {F = 0} orthogonally to ``tangent`` (in the
-    arc coordinates) and to the orthonormal orbit basis ``orbit_q`` (module docstring).
+    arc coordinates) and to the orthonormal orbit basis ``orbit_q`` (module docstring);
+    ``bordered_solve`` (:data:`BorderedSolve`, bordered corrector only) replaces the dense LU
+    of the bordered matrix.
 
     Returns (y, converged, size of the first update): converged when an update is below
     ``options.corrector_tol * (1 + |y|)`` or max |F(y)| below ``options.residual_tol``,
@@ -274,32 +293,47 @@ def correct(residual: Residual, jacobian: Callable, x_pred: np.ndarray, tangent:
     w = _metric(x_pred.size, arc_coordinates)
     kind = _corrector_kind(opt.corrector, np.asarray(residual(x_pred)).size, x_pred.size,
                            orbit_q)
-    return _correct(residual, jacobian, x_pred, w * tangent, kind, opt, orbit_q)
+    return _correct(residual, jacobian, x_pred, w * tangent, kind, opt, orbit_q,
+                    bordered_solve=bordered_solve)
 
 
 def _correct(residual: Residual, jacobian: Callable, x_pred: np.ndarray, r: np.ndarray,
              kind: str, opt: TraceOptions, orbit_q: np.ndarray | None,
-             max_first: float = float("inf")) -> tuple[np.ndarray, bool, float]:
+             max_first: float = float("inf"),
+             bordered_solve: BorderedSolve | None = None) -> tuple[np.ndarray, bool, float]:
     """:func:`correct` with the border row r = P^T P t and the corrector kind resolved; gives
-    up at once when the first update exceeds ``max_first``."""
+    up at once when the first update exceeds ``max_first``. ``bordered_solve`` (bordered
+    corrector only): the structured solve of the bordered system, instead of a dense LU of
+    the matrix built from ``jacobian``."""
     y, first = x_pred.copy(), float("inf")
+    n = x_pred.size
+    a = rhs = None
     for it in range(opt.max_corrector_iters):
         f = np.asarray(residual(y))
         if it and float(np.max(np.abs(f))) <= opt.residual_tol:
             return y, True, first
-        jy = _dense(jacobian(y))
         offset = -(r @ (y - x_pred))
         if kind == "bordered":
-            a = np.block([[jy, r[:, None]], [r[None, :], np.zeros((1, 1))]])
+            if rhs is None:
+                rhs = np.empty(n + 1)
+            rhs[:n], rhs[n] = -f, offset
             try:
-                dy = la.solve(a, np.append(-f, offset))[:-1]
-            except la.LinAlgError:
+                if bordered_solve is not None:
+                    dy = np.asarray(bordered_solve(y, r, rhs))[:n]
+                else:
+                    if a is None:       # [[J, r], [r^T, 0]], J refilled in place
+                        a = np.zeros((n + 1, n + 1))
+                        a[:n, n] = a[n, :n] = r
+                    a[:n, :n] = _dense(jacobian(y))
+                    dy = np.linalg.solve(a, rhs)[:n]
+            except (np.linalg.LinAlgError, ValueError):
                 return y, False, first
         else:
+            jy = _dense(jacobian(y))
             rows = [jy] + ([orbit_q.T] if orbit_q is not None else []) + [r[None]]
-            rhs = [-f] + ([-(orbit_q.T @ (y - x_pred))] if orbit_q is not None else []) + [
+            rhs_ls = [-f] + ([-(orbit_q.T @ (y - x_pred))] if orbit_q is not None else []) + [
                 [offset]]
-            dy = np.linalg.lstsq(np.vstack(rows), np.concatenate(rhs), rcond=None)[0]
+            dy = np.linalg.lstsq(np.vstack(rows), np.concatenate(rhs_ls), rcond=None)[0]
         if not np.all(np.isfinite(dy)):
             return y, False, first
         y = y + dy
@@ -320,14 +354,14 @@ def curve_tangent(jacobian: Callable, x: np.ndarray, orbit=None, arc_coordinates
     at x: the right singular vector of [J; O^T] of its smallest singular value, oriented like
     ``previous`` (in the arc coordinates) when given."""
     x = np.asarray(x, dtype=float)
-    return _Frame(jacobian, orbit, _metric(x.size, arc_coordinates), x, previous).tangent
+    return _Frame(jacobian, orbit, _metric(x.size, arc_coordinates), x, previous, False).tangent
 
 
 class _Frame:
     """Tangent data at a point: orbit basis q, unit tangent, sigma_min, kernel sv, det sign."""
 
     def __init__(self, jacobian: Callable, orbit, w: np.ndarray, x: np.ndarray,
-                 t_prev: np.ndarray | None):
+                 t_prev: np.ndarray | None, values: bool = True):
         n = x.size
         j = _dense(jacobian(x))
         if orbit is not None:
@@ -335,17 +369,58 @@ class _Frame:
             m = np.vstack([j, self.q.T])
         else:
             self.q, m = None, j
-        _, s, vt = np.linalg.svd(m)
-        tan = vt[-1] / np.linalg.norm(w * vt[-1])
+        s, v = _singular_data(m, t_prev, values)
+        tan = v / np.linalg.norm(w * v)
         if t_prev is not None and (w * tan) @ t_prev < 0:
             tan = -tan
         self.tangent = tan
-        padded = np.concatenate([s, np.zeros(max(n - s.size, 0))])
-        self.sigma_min = float(padded[n - 2]) if n >= 2 else 0.0
-        self.kernel_sv = float(padded[n - 1])
+        if s is None:
+            self.sigma_min = self.kernel_sv = float("nan")
+        else:
+            padded = np.concatenate([s, np.zeros(max(n - s.size, 0))])
+            self.sigma_min = float(padded[n - 2]) if n >= 2 else 0.0
+            self.kernel_sv = float(padded[n - 1])
         # det [M; t^T] is defined when M has n - 1 rows (a curve cut out by square data)
         self.sign = float(np.sign(np.linalg.det(np.vstack([m, tan])))) \
             if m.shape[0] == n - 1 else 0.0
+
+
+def _singular_data(m: np.ndarray, p: np.ndarray | None = None, values: bool = True
+                   ) -> tuple[np.ndarray | None, np.ndarray]:
+    """Singular values (descending) of m and the right singular vector of the smallest one.
+
+    A square m symmetric to round-off (a KKT matrix) has the singular values |eigenvalues| of
+    its symmetric part (``eigvalsh``); its kernel vector (the eigenvector of the smallest
+    |eigenvalue|, up to scale) is then the solution t of the bordered system
+    [[m, p], [p^T, 0]] [t; mu] = [0; 1] for the previous tangent p: its error is
+    O(kernel value / gap), the accuracy of the eigenvector itself. Together about 2.5x
+    cheaper than the SVD. Without p, or when that solve fails, the eigenvector of ``eigh``;
+    any other m by the SVD. ``values=False``: the singular values (None) are not computed
+    where the kernel vector does not need them.
+    """
+    n = m.shape[0]
+    if n == m.shape[1]:
+        asym = float(np.max(np.abs(m - m.T), initial=0.0))
+        if asym <= 4 * np.finfo(float).eps * float(np.max(np.abs(m), initial=0.0)):
+            sym = 0.5 * (m + m.T)
+            if p is not None:
+                a = np.zeros((n + 1, n + 1))
+                a[:n, :n], a[:n, n], a[n, :n] = sym, p, p
+                rhs = np.zeros(n + 1)
+                rhs[n] = 1.0
+                try:
+                    v = np.linalg.solve(a, rhs)[:n]
+                except np.linalg.LinAlgError:
+                    v = None
+                if v is not None and np.all(np.isfinite(v)):
+                    if not values:
+                        return None, v
+                    return np.sort(np.abs(np.linalg.eigvalsh(sym)))[::-1], v
+            lam, vec = np.linalg.eigh(sym)
+            order = np.argsort(-np.abs(lam), kind="stable")
+            return np.abs(lam)[order], vec[:, order[-1]]
+    _, s, vt = np.linalg.svd(m)
+    return s, vt[-1]
 
 
 def _arc(w: np.ndarray, x: np.ndarray, y: np.ndarray, angle: float) -> float:
@@ -357,7 +432,8 @@ def trace_curve(residual: Residual, jacobian: Callable, x0: np.ndarray,
                 orbit: Callable[[np.ndarray], np.ndarray] | None = None,
                 align: Align | None = None, direction: np.ndarray | None = None,
                 options: TraceOptions | None = None, newton_kwargs: dict | None = None, *,
-                arc_coordinates=None) -> TraceResult:
+                arc_coordinates=None,
+                bordered_solve: BorderedSolve | None = None) -> TraceResult:
     """Trace the real curve {F = 0} (mod the orbit) through ``x0`` until it closes.
 
     Parameters
@@ -379,6 +455,9 @@ def trace_curve(residual: Residual, jacobian: Callable, x0: np.ndarray,
         Passed to the initial :func:`newton` (e.g. ``row_sites``/``col_sites``).
     arc_coordinates : slice or index array, optional
         The coordinates whose arc length parametrises the curve (default: all).
+    bordered_solve : callable, optional
+        :data:`BorderedSolve`: a structured solve of the bordered corrector's system (e.g. the
+        banded + bordered KKT factorisation), instead of a dense LU of ``jacobian``'s matrix.
 
     Returns
     -------
@@ -402,7 +481,7 @@ def trace_curve(residual: Residual, jacobian: Callable, x0: np.ndarray,
     fr = _Frame(jacobian, orbit, w, x, None if direction is None else w * direction)
     if direction is None and (w * fr.tangent)[np.argmax(np.abs(w * fr.tangent))] < 0:
         fr.tangent, fr.sign = -fr.tangent, -fr.sign
-    walk = _Walk(residual, jacobian, orbit, align, w, opt, kind, x, fr, res0)
+    walk = _Walk(residual, jacobian, orbit, align, w, opt, kind, x, fr, res0, bordered_solve)
     walk.run()
     return walk.result(time.perf_counter() - tic)
 
@@ -411,8 +490,10 @@ class _Walk:
     """The state of one trace (points, tangents, step size) and its step loop."""
 
     def __init__(self, residual, jacobian, orbit, align, w, opt: TraceOptions, kind: str,
-                 x: np.ndarray, fr: _Frame, res0: float):
+                 x: np.ndarray, fr: _Frame, res0: float,
+                 bordered_solve: BorderedSolve | None = None):
         self.residual, self.jacobian, self.orbit, self.align = residual, jacobian, orbit, align
+        self.bordered_solve = bordered_solve
         self.w, self.opt, self.kind = w, opt, kind
         self.x_start, self.x, self.fr = x.copy(), x, fr
         self.points, self.curve_tangents, self.lengths = [x.copy()], [fr.tangent], [0.0]
@@ -457,10 +538,11 @@ class _Walk:
         opt, w, t = self.opt, self.w, self.fr.tangent
         y, ok, first = _correct(self.residual, self.jacobian, self.x + step * t, w * t,
                                 self.kind, opt, self.fr.q,
-                                max_first=0.25 * abs(step) + 10 * opt.corrector_tol)
+                                max_first=0.25 * abs(step) + 10 * opt.corrector_tol,
+                                bordered_solve=self.bordered_solve)
         if not ok:
             return None, 0.0, first
-        new = _Frame(self.jacobian, self.orbit, w, y, w * t)
+        new = _Frame(self.jacobian, self.orbit, w, y, w * t, opt.singular_values)
         angle = float(np.arccos(np.clip((w * new.tangent) @ t, -1.0, 1.0)))
         if angle > opt.max_angle and not closing:
             return None, angle, first
@@ -519,26 +601,33 @@ class _Walk:
 # ------------------------------------------------------------------------- foot points
 def foot_point(residual: Residual, jacobian: Callable, x: np.ndarray, tangent: np.ndarray,
                distance: Callable[[np.ndarray], float], span: float,
-               options: TraceOptions | None = None, arc_coordinates=None) -> FootPoint:
+               options: TraceOptions | None = None, arc_coordinates=None, *,
+               bordered_solve: BorderedSolve | None = None) -> FootPoint:
     """The point of the curve through ``x`` (tangent ``tangent``) within ``span`` of it (in the
     arc coordinates) that minimises ``distance``, by a bounded scalar minimisation over the
     offset s of the corrected points :func:`correct` (x + s t).
 
     The result is exact to about the corrector tolerance, not the step size, when the minimum
     lies inside the window; a window in which the corrector fails everywhere returns ``x``
-    with distance inf.
+    with distance inf. ``bordered_solve``: as in :func:`trace_curve`.
     """
     opt = options or TraceOptions()
     x = np.asarray(x, dtype=float)
     w = _metric(x.size, arc_coordinates)
     kind = _corrector_kind(opt.corrector, np.asarray(residual(x)).size, x.size, None)
     cache: dict[float, np.ndarray | None] = {}
+    found: dict[float, np.ndarray] = {0.0: x}      # corrected points (x is on the curve)
 
     def point(s: float) -> np.ndarray | None:
         if s not in cache:
-            y, ok, _ = _correct(residual, jacobian, x + s * tangent, w * tangent, kind, opt,
-                                None)
+            # start from the corrected point of the nearest offset moved along the tangent: it
+            # lies on the same hyperplane r.(y - x - s t) = 0 as x + s t, nearer the curve
+            near = min(found, key=lambda u: abs(u - s))
+            y, ok, _ = _correct(residual, jacobian, found[near] + (s - near) * tangent,
+                                w * tangent, kind, opt, None, bordered_solve=bordered_solve)
             cache[s] = y if ok else None
+            if ok:
+                found[s] = y
         return cache[s]
 
     def objective(s: float) -> float:

@@ -127,8 +127,9 @@ class OrbitOnLoop(Result):
 def _orbit_on_loop(start: Configuration, equation: str, loop: FibreLoop,
                    loop_to_orbit: bool, sum_kappa: bool) -> tuple[OrbitOnLoop, list]:
     """The flow orbit of ``start`` (one period, 48 samples) against ``loop``; also returns
-    the orbit's configurations."""
-    orbit = flow_orbit(start, equation, samples_per_period=48)
+    the orbit's configurations. Only the period is needed (not the returns modulo
+    relabellings)."""
+    orbit = flow_orbit(start, equation, samples_per_period=48, relabellings=False)
     ocfgs = orbit.configurations()
     o_to_loop = max(distance_to_loop(loop, c) for c in ocfgs[::3])
     picks = loop.configurations[:: max(1, loop.points // 8)]
@@ -221,7 +222,8 @@ def anti_fibre_evidence(n: int, seed: int) -> AntiFibreEvidence:
     if ext.configuration is None:
         raise InvalidInputError(f"no anti-oriented extreme for N = {n}: {ext.message}")
     cfg = ext.configuration
-    ct = _part(problems, "circle", lambda: circle_test(n, "anti", starts=2, seed=seed))
+    ct = _part(problems, "circle", lambda: circle_test(n, "anti", starts=2, seed=seed,
+                                                       extremes={seed: ext}))
     cfgs = ct.loop.configurations if ct is not None else []
     plus = _part(problems, "dims_plus", lambda: local_dimensions(cfg, seed=seed))
     minus = _part(problems, "dims_minus", lambda: local_dimensions(cfg.involution(), seed=seed))
@@ -268,12 +270,17 @@ def oriented_fibre_evidence(n: int, seed: int) -> OrientedFibreEvidence:
         raise InvalidInputError(f"no oriented extreme for N = {n}: {ext.message}")
     cfg = ext.configuration
     dims = _part(problems, "dims", lambda: local_dimensions(cfg, seed=seed))
-    loop = _part(problems, "mkdv", lambda: trace_extreme_fibre(n, "oriented", seed=seed))
+    # traced from ext's configuration: trace_extreme_fibre's own start would be this very
+    # extreme_value(n, "oriented", starts=2, seed=seed)
+    loop = _part(problems, "mkdv", lambda: trace_extreme_fibre(n, "oriented", seed=seed,
+                                                                start=cfg))
     mk = ocfgs = None
     if loop is not None:
         both = _part(problems, "mkdv", lambda: _orbit_on_loop(cfg, "mkdv", loop, False, True))
         mk, ocfgs = both if both is not None else (None, None)
-    cmp = _part(problems, "compare", lambda: compare_flows(cfg, samples=8))
+    # the mKdV period of the orbit above (the same orbit_period call) is not computed again
+    cmp = _part(problems, "compare", lambda: compare_flows(
+        cfg, samples=8, mkdv_period=mk.period if mk is not None else None))
     energy = twists = None
     if ocfgs:
         energy = _part(problems, "energies", lambda: energy_variation(
