@@ -68,6 +68,7 @@ from ..errors import InvalidInputError
 from ..numerics.alignment import align as align_mod_o3
 from ..numerics.hinges import orbit_directions
 from ..results import DETAIL, Result, Status, StatusCode
+from .linalg import dense_min_norm
 from .newton import NewtonOptions, newton
 
 __all__ = ["TraceCode", "TraceOptions", "SingularPoint", "TraceResult", "FootPoint",
@@ -333,7 +334,7 @@ def _correct(residual: Residual, jacobian: Callable, x_pred: np.ndarray, r: np.n
             rows = [jy] + ([orbit_q.T] if orbit_q is not None else []) + [r[None]]
             rhs_ls = [-f] + ([-(orbit_q.T @ (y - x_pred))] if orbit_q is not None else []) + [
                 [offset]]
-            dy = np.linalg.lstsq(np.vstack(rows), np.concatenate(rhs_ls), rcond=None)[0]
+            dy = dense_min_norm(np.vstack(rows), np.concatenate(rhs_ls))
         if not np.all(np.isfinite(dy)):
             return y, False, first
         y = y + dy
