@@ -11,7 +11,9 @@ import pytest
 from kaleidospace.analysis.collision import (
     CONTACT_TOL,
     configuration_clearance,
+    configuration_clearances,
     link_clearance,
+    link_clearances,
     max_hinge_length,
     polygon_self_distance,
     strip_self_distance,
@@ -340,3 +342,21 @@ def test_flow_command_reports_the_clearance_along_the_motion():
     d = json.loads(r.stdout)["clearance"]
     assert d["collision_free"] and d["events"] == []
     assert abs(d["min_link_clearance"] - 0.5155098310) < 1e-8
+
+
+def test_clearances_of_many_configurations_are_those_of_one_call_each():
+    # the link clearances of several configurations computed together (one vectorised
+    # closed-form call, each pair with the scale of its own configuration) equal the
+    # one-configuration results exactly, field by field
+    cfgs = [extreme_value(n, "anti", starts=1, seed=s).configuration
+            for n, s in ((7, 0), (9, 1), (12, 2))]
+    many = configuration_clearances(cfgs, thickness=0.01, strip=False)
+    for cfg, r in zip(cfgs, many, strict=True):
+        assert to_jsonable(r) == to_jsonable(configuration_clearance(cfg, thickness=0.01,
+                                                                     strip=False))
+    links = [linkage(c) for c in cfgs]
+    for lk, lc in zip(links, link_clearances(links, 0.01), strict=True):
+        one = link_clearance(lk, 0.01)
+        assert lc.values == one.values and lc.closest_pair == one.closest_pair
+        assert lc.min_clearance == one.min_clearance > 0         # realisable extremes
+    assert configuration_clearances([]) == [] and link_clearances([]) == []

@@ -44,6 +44,7 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -62,9 +63,9 @@ from .polytopes import (
 
 __all__ = [
     "CONTACT_TOL", "non_adjacent_pairs", "SelfDistance", "polygon_self_distance",
-    "LinkClearance", "link_clearance", "pair_clearance", "link_collisions", "StripDistance",
-    "strip_self_distance", "ClearanceResult", "configuration_clearance", "HingeLengthResult",
-    "max_hinge_length",
+    "LinkClearance", "link_clearance", "link_clearances", "pair_clearance", "link_collisions",
+    "StripDistance", "strip_self_distance", "ClearanceResult", "configuration_clearance",
+    "configuration_clearances", "HingeLengthResult", "max_hinge_length",
 ]
 
 #: a clearance at most this counts as a contact (realisable means clearance > CONTACT_TOL)
@@ -168,25 +169,54 @@ def link_clearance(link: Linkage, thickness: float = 0.0, tol: float = CONTACT_T
     and at most :math:`|c_i - c_j|` - thickness (c the centroids, r the radii of the bounding
     spheres about them); the pairs whose lower bound exceeds the least upper bound and ``tol``
     can be neither the minimum nor a contact and are not computed. The others are computed in
-    closed form by :func:`tetrahedra_clearances`.
+    closed form by :func:`tetrahedra_clearances`. The one-linkage form of
+    :func:`link_clearances`.
     """
+    return link_clearances([link], thickness, tol, pairs)[0]
+
+
+def link_clearances(links: Sequence[Linkage], thickness: float = 0.0, tol: float = CONTACT_TOL,
+                    pairs: np.ndarray | None = None) -> list[LinkClearance]:
+    """:func:`link_clearance` of every linkage of ``links`` (e.g. the samples of a motion): the
+    broad phase per linkage, then the selected pairs of all of them in one vectorised
+    :func:`tetrahedra_clearances` call, each pair with the scale of its own linkage's call
+    (the values are those of one :func:`link_clearance` per linkage)."""
     thickness = _check_thickness(thickness)
-    t = np.asarray(link.tetrahedra, dtype=float)
-    n = t.shape[0]
-    pr = non_adjacent_pairs(n) if pairs is None else np.asarray(pairs, dtype=int).reshape(-1, 2)
-    if pr.size == 0:
-        return LinkClearance(float("inf"), None, [], {}, 0, 0, thickness, tol)
-    centre = t.mean(axis=1)
-    radius = np.linalg.norm(t - centre[:, None, :], axis=2).max(axis=1)
-    ub = np.linalg.norm(centre[pr[:, 0]] - centre[pr[:, 1]], axis=1) - thickness
-    lb = ub - radius[pr[:, 0]] - radius[pr[:, 1]]
-    sel = pr[lb <= max(float(ub.min()), tol)]
-    vals = tetrahedra_clearances(t[sel[:, 0]], t[sel[:, 1]]) - thickness
-    k = int(np.argmin(vals))
-    values = {(int(i), int(j)): float(v) for (i, j), v in zip(sel, vals, strict=True)}
-    colliding = sorted(p for p, c in values.items() if c <= tol)
-    return LinkClearance(float(vals[k]), (int(sel[k, 0]), int(sel[k, 1])), colliding, values,
-                         len(values), int(pr.shape[0]), thickness, tol)
+    chosen, tets = [], []
+    for link in links:
+        t = np.asarray(link.tetrahedra, dtype=float)
+        n = t.shape[0]
+        pr = (non_adjacent_pairs(n) if pairs is None
+              else np.asarray(pairs, dtype=int).reshape(-1, 2))
+        if pr.size == 0:
+            chosen.append((pr, None))
+            continue
+        centre = t.mean(axis=1)
+        radius = np.linalg.norm(t - centre[:, None, :], axis=2).max(axis=1)
+        ub = np.linalg.norm(centre[pr[:, 0]] - centre[pr[:, 1]], axis=1) - thickness
+        lb = ub - radius[pr[:, 0]] - radius[pr[:, 1]]
+        sel = pr[lb <= max(float(ub.min()), tol)]
+        ta, tb = t[sel[:, 0]], t[sel[:, 1]]
+        scale = max(1.0, float(np.abs(ta).max()), float(np.abs(tb).max())) ** 2
+        chosen.append((pr, sel))
+        tets.append((ta, tb, np.full(len(sel), scale)))
+    vals_all = (tetrahedra_clearances(np.concatenate([a for a, _, _ in tets]),
+                                      np.concatenate([b for _, b, _ in tets]),
+                                      np.concatenate([s for _, _, s in tets])) - thickness
+                if tets else np.zeros(0))
+    out, start = [], 0
+    for pr, sel in chosen:
+        if sel is None:
+            out.append(LinkClearance(float("inf"), None, [], {}, 0, 0, thickness, tol))
+            continue
+        vals = vals_all[start:start + len(sel)]
+        start += len(sel)
+        k = int(np.argmin(vals))
+        values = {(int(i), int(j)): float(v) for (i, j), v in zip(sel, vals, strict=True)}
+        colliding = sorted(p for p, c in values.items() if c <= tol)
+        out.append(LinkClearance(float(vals[k]), (int(sel[k, 0]), int(sel[k, 1])), colliding,
+                                 values, len(values), int(pr.shape[0]), thickness, tol))
+    return out
 
 
 def pair_clearance(link: Linkage, i: int, j: int, thickness: float = 0.0) -> float:
@@ -374,12 +404,32 @@ def configuration_clearance(cfg: Configuration, *, eps: float = 1.0,
     >>> r.realisable, r.embedded, r.colliding_links
     (True, True, [])
     """
-    cfg = _configuration(cfg)
+    return configuration_clearances([cfg], eps=eps, hinge_length=hinge_length,
+                                    thickness=thickness, strip=strip, strip_width=strip_width,
+                                    strip_grid=strip_grid, tol=tol)[0]
+
+
+def configuration_clearances(cfgs: Sequence[Configuration], *, eps: float = 1.0,
+                             hinge_length: float | None = None, thickness: float = 0.0,
+                             strip: bool = True, strip_width: float | None = None,
+                             strip_grid: int = STRIP_GRID, tol: float = CONTACT_TOL
+                             ) -> list[ClearanceResult]:
+    """:func:`configuration_clearance` of every configuration of ``cfgs`` (e.g. the samples of
+    a motion), the link clearances of all of them computed together
+    (:func:`link_clearances`); the results are those of one call per configuration."""
+    cfgs = [_configuration(c) for c in cfgs]
     h = default_hinge_length(eps, hinge_length)
     thickness = _check_thickness(thickness)
-    link = linkage(cfg, eps, h)
+    links = [linkage(cfg, eps, h) for cfg in cfgs]
+    clearances = link_clearances(links, thickness, tol)
+    return [_clearance_result(cfg, link, lc, eps, h, thickness, strip, strip_width, strip_grid,
+                              tol) for cfg, link, lc in zip(cfgs, links, clearances, strict=True)]
+
+
+def _clearance_result(cfg: Configuration, link: Linkage, lc: LinkClearance, eps: float,
+                      h: float, thickness: float, strip: bool, strip_width: float | None,
+                      strip_grid: int, tol: float) -> ClearanceResult:
     centre = polygon_self_distance(link.gamma[:-1])
-    lc = link_clearance(link, thickness, tol)
     sd = strip_self_distance(link, strip_width, strip_grid) if strip else None
     msg = (f"{len(lc.colliding)} pair(s) of links in contact or overlapping"
            if lc.colliding else "no two non-adjacent links meet")

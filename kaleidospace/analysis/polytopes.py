@@ -360,7 +360,7 @@ _TRIPLES = np.array(list(itertools.combinations(range(4), 3)))
 _PAIRS = np.array(list(itertools.combinations(range(4), 2)))
 
 
-def tetrahedra_clearances(a: object, b: object) -> np.ndarray:
+def tetrahedra_clearances(a: object, b: object, scale: np.ndarray | None = None) -> np.ndarray:
     """Signed clearances of pairs of tetrahedra, vectorised: ``a``, ``b`` of shape (P, 4, 3).
 
     The same quantity as :func:`signed_clearance` (distance when disjoint, minus the
@@ -368,7 +368,10 @@ def tetrahedra_clearances(a: object, b: object) -> np.ndarray:
     separating-axis test on the 4 + 4 face normals and 36 edge cross products decides overlap
     and gives the depth; the distance of disjoint tetrahedra is the least of the
     vertex-triangle (2 x 16) and edge-edge (36) distances, among which a closest pair always
-    is (one closest point can be taken at a vertex, or both on edges).
+    is (one closest point can be taken at a vertex, or both on edges). A separating axis
+    counts when its length exceeds 1e-12 ``scale``; default ``scale`` max(1, max |vertex
+    coordinate| of the call)^2, or one value per pair (P,) (e.g. the scale of the call each
+    pair would have had on its own, when the pairs of several linkages are computed together).
 
     Examples
     --------
@@ -393,7 +396,10 @@ def tetrahedra_clearances(a: object, b: object) -> np.ndarray:
     cr = _vcross(ea[:, :, None, :], eb[:, None, :, :]).reshape(len(ta), -1, 3)
     axes = np.concatenate([fa, fb, cr], axis=1)
     norms = np.linalg.norm(axes, axis=2)
-    scale = max(1.0, float(np.abs(ta).max()), float(np.abs(tb).max())) ** 2
+    if scale is None:
+        scale = max(1.0, float(np.abs(ta).max()), float(np.abs(tb).max())) ** 2
+    else:
+        scale = np.asarray(scale, dtype=float).reshape(len(ta), 1)
     good = norms > 1e-12 * scale
     axes = axes / np.where(good, norms, 1.0)[..., None]
     qa = np.einsum("pvi,pki->pvk", ta, axes)

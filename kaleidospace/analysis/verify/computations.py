@@ -53,7 +53,7 @@ from ..circle import (
     distance_to_loop,
     trace_extreme_fibre,
 )
-from ..collision import configuration_clearance
+from ..collision import configuration_clearances
 from ..energies import EnergyVariation, energy_variation
 from ..flows import OrbitComparison, compare_flows, distances_to_orbit, flow_orbit
 from ..frames import frame_from_hinges
@@ -176,8 +176,10 @@ class MotionClearance(Result):
 
 def motion_clearance_sample(configurations: Sequence[Configuration],
                             source: str) -> MotionClearance:
-    """:func:`kaleidospace.analysis.collision.configuration_clearance` at every configuration."""
-    cl = [configuration_clearance(c, strip=False) for c in configurations]
+    """:func:`kaleidospace.analysis.collision.configuration_clearance` at every configuration
+    (their link clearances computed together: :func:`~kaleidospace.analysis.collision.
+    configuration_clearances`)."""
+    cl = configuration_clearances(configurations, strip=False)
     if not cl:
         return MotionClearance(0, float("nan"), -1, None, float("nan"), 0,
                                status=Status.NOT_COMPUTED, message="no configurations")
