@@ -15,7 +15,7 @@ def _verdicts(path):
     return data, {(v["claim"], v["n"], v["orientation"]): v for v in data["verdicts"]}
 
 
-def test_verify_small_range(tmp_path):
+def test_verify_small_range(tmp_path, capsys):
     out = tmp_path / "v"
     main(["verify", "--n", "6:7", "--out", str(out), "--workers", "1", "--no-progress",
           "--small-n-starts", "12", "--seed", "0"])
@@ -56,19 +56,34 @@ def test_verify_small_range(tmp_path):
     assert v[("critical_circles", 6, None)]["verdict"] == HOLDS
     # a rerun reads everything from the store and reaches the same verdicts
     out2 = tmp_path / "v2"
+    capsys.readouterr()
     main(["verify", "--n", "6:7", "--out", str(out2), "--workers", "1", "--no-progress",
-          "--small-n-starts", "12", "--store", str(out / "results.sqlite")])
+          "--small-n-starts", "12", "--store", str(out / "results.sqlite"), "--json"])
+    summary = json.loads(capsys.readouterr().out)
     data2, v2 = _verdicts(out2)
+    # its summary states the throughput: verdicts and computed items per second (none
+    # computed: all read from the store)
+    assert summary["verdicts"] == len(data2["verdicts"]) and summary["items_computed"] == 0
+    assert summary["items_per_second"] == 0.0
+    assert abs(summary["verdicts_per_second"] * summary["elapsed"] - summary["verdicts"]) \
+        <= 0.005 * summary["verdicts"]
     assert {k: x["verdict"] for k, x in v.items()} == {k: x["verdict"] for k, x in v2.items()}
     assert data2["elapsed"] < data["elapsed"]
 
 
-def test_table_command_generic_dimensions(tmp_path):
+def test_table_command_generic_dimensions(tmp_path, capsys):
     out = tmp_path / "t"
     main(["table", "--n", "7:8", "--c-grid", "3", "--orientation", "anti", "--no-extremes",
           "--out", str(out), "--workers", "1", "--no-progress", "--starts", "3",
-          "--samples", "1", "--seed", "1"])
+          "--samples", "1", "--seed", "1", "--json"])
+    summary = json.loads(capsys.readouterr().out)
     rows = json.loads((out / "table.json").read_text())["rows"]
+    # the summary states the throughput: rows / elapsed seconds (3 significant digits; the
+    # elapsed it prints is rounded to 0.01 s)
+    assert summary["rows"] == len(rows) == 6 and summary["elapsed"] > 0
+    rate = summary["rows_per_second"]
+    assert rate > 0
+    assert abs(rate * summary["elapsed"] - len(rows)) <= 0.01 * len(rows) + 0.005 * rate
     by = {(r["n"], r["c"]): r for r in rows}
     for n in (7, 8):   # c = 0 lies inside pi_c(M_N^-): generic fibre of dimension N - 6
         r = by[(n, 0.0)]

@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import functools
 import hashlib
 import importlib
 import json
@@ -249,16 +250,17 @@ class SweepResult(Result):
         return list(zip(self.items, self.results, strict=True))
 
 
-def _progress(total: int, desc: str, enabled: bool):
+def _progress(total: int, desc: str, enabled: bool, unit: str = "item"):
+    """A progress bar on stderr counting ``unit``s (tqdm shows the rate, e.g. rows/s)."""
     from tqdm.auto import tqdm
     return tqdm(total=total, desc=desc, file=sys.stderr, disable=not enabled or total == 0,
-                leave=False, dynamic_ncols=True)
+                leave=False, dynamic_ncols=True, unit=unit)
 
 
 def run_sweep(items: Iterable[SweepItem], *, seed: int = 0, workers: int | None = None,
               scheduler: str | Any | None = None, store: ResultStore | str | None = None,
-              progress: bool = True, desc: str = "sweep", recompute: bool = False
-              ) -> SweepResult:
+              progress: bool = True, desc: str = "sweep", recompute: bool = False,
+              unit: str = "item") -> SweepResult:
     """Compute every item (or read it from the store) and return the results in order.
 
     Parameters
@@ -275,7 +277,8 @@ def run_sweep(items: Iterable[SweepItem], *, seed: int = 0, workers: int | None 
     store : ResultStore, path or None
         Resumable store: stored items are reused, new ones committed one by one.
     progress : bool
-        tqdm progress bar on stderr.
+        tqdm progress bar on stderr (labelled ``desc``, counting ``unit``s: it shows the rate,
+        e.g. rows/s).
     recompute : bool
         Ignore stored results (they are overwritten).
 
@@ -300,12 +303,12 @@ def run_sweep(items: Iterable[SweepItem], *, seed: int = 0, workers: int | None 
         if jobs and st is not None and st.readonly:
             raise StoreError(f"results store {str(st.path)!r} is read-only and {len(jobs)} of "
                              f"{len(items)} item(s) are not in it; pass a writable --store")
+        bar = functools.partial(_progress, desc=desc, enabled=progress, unit=unit)
         if scheduler is not None:
-            backend = _run_dask(scheduler, jobs, items, col.seeds, targets, col.accept,
-                                progress, desc)
+            backend = _run_dask(scheduler, jobs, items, col.seeds, targets, col.accept, bar)
         else:
             backend = _run_local(DEFAULT_WORKERS if workers is None else int(workers), jobs,
-                                 items, col.seeds, targets, col.accept, progress, desc)
+                                 items, col.seeds, targets, col.accept, bar)
         return SweepResult(items, col.results, col.seeds, col.errors, computed=len(jobs),
                            from_store=col.from_store, elapsed=time.perf_counter() - start,
                            backend=backend, seed=seed,
@@ -357,14 +360,15 @@ class _Collector:
 
 
 def _run_local(n_workers: int, jobs: Sequence[tuple[int, list[int]]], items: list[SweepItem],
-               seeds: list[int], targets: dict[str, str], accept: Callable, progress: bool,
-               desc: str) -> str:
-    """Run the jobs inline (one worker) or on a local process pool; returns the backend."""
+               seeds: list[int], targets: dict[str, str], accept: Callable,
+               progress_bar: Callable) -> str:
+    """Run the jobs inline (one worker) or on a local process pool; returns the backend.
+    ``progress_bar(total)``: the progress bar (:func:`_progress` with the sweep's labels)."""
     n_workers = min(n_workers, max(len(jobs), 1))
     if n_workers > 1:
-        _run_pool(n_workers, jobs, items, seeds, targets, accept, progress, desc)
+        _run_pool(n_workers, jobs, items, seeds, targets, accept, progress_bar)
         return f"processes:{n_workers}"
-    with _progress(len(jobs), desc, progress) as bar:
+    with progress_bar(len(jobs)) as bar:
         for first, _ in jobs:
             accept(first, execute_item(targets[items[first].kind], to_jsonable(items[first]),
                                        seeds[first]))
@@ -419,22 +423,22 @@ def shared_pool(workers: int | None = None, scheduler: str | Any | None = None):
 
 
 def _run_pool(n_workers: int, jobs: Sequence[tuple[int, list[int]]], items: list[SweepItem],
-              seeds: list[int], targets: dict[str, str], accept: Callable, progress: bool,
-              desc: str) -> None:
+              seeds: list[int], targets: dict[str, str], accept: Callable,
+              progress_bar: Callable) -> None:
     shared = _SHARED_POOL.get()
     with contextlib.ExitStack() as stack:
         pool = (shared[1] if shared is not None and shared[0] >= n_workers
                 else stack.enter_context(_spawn_pool(n_workers)))
-        _run_on(pool, jobs, items, seeds, targets, accept, progress, desc)
+        _run_on(pool, jobs, items, seeds, targets, accept, progress_bar)
 
 
 def _run_on(pool, jobs: Sequence[tuple[int, list[int]]], items: list[SweepItem],
-            seeds: list[int], targets: dict[str, str], accept: Callable, progress: bool,
-            desc: str) -> None:
+            seeds: list[int], targets: dict[str, str], accept: Callable,
+            progress_bar: Callable) -> None:
     """Submit the jobs to ``pool`` and accept the results as they come."""
     from concurrent.futures import FIRST_COMPLETED, wait
 
-    with _progress(len(jobs), desc, progress) as bar:
+    with progress_bar(len(jobs)) as bar:
         futures = {pool.submit(execute_item, targets[items[first].kind],
                                to_jsonable(items[first]), seeds[first]): first
                    for first, _ in jobs}
@@ -456,8 +460,8 @@ SCHEDULER_TIMEOUT = 15
 
 
 def _run_dask(scheduler: Any, jobs: Sequence[tuple[int, list[int]]], items: list[SweepItem],
-              seeds: list[int], targets: dict[str, str], accept: Callable, progress: bool,
-              desc: str) -> str:
+              seeds: list[int], targets: dict[str, str], accept: Callable,
+              progress_bar: Callable) -> str:
     try:
         from dask.distributed import Client, as_completed
     except ImportError:  # pragma: no cover - dask[distributed] is a dependency
@@ -485,7 +489,7 @@ def _run_dask(scheduler: Any, jobs: Sequence[tuple[int, list[int]]], items: list
                                 key=f"kaleidospace-{items[first].kind}-{digest}", pure=False)
             futures[fut.key] = first
             submitted.append(fut)
-        with _progress(len(jobs), desc, progress) as bar, client.as_current():
+        with progress_bar(len(jobs)) as bar, client.as_current():
             for fut in as_completed(submitted):
                 accept(futures[fut.key], fut.result())
                 bar.update(1)

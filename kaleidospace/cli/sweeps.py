@@ -60,6 +60,11 @@ def _prepare(out: str, store_path: str | None) -> tuple[Path, ResultStore]:
     return folder, ResultStore(path)
 
 
+def _per_second(count: int, seconds: float) -> float:
+    """count / seconds to 3 significant digits (0 when nothing was timed)."""
+    return float(f"{count / seconds:.3g}") if seconds > 0 else 0.0
+
+
 def _failed_items(kind: str, failed: int, total: int, details: str) -> None:
     if failed:
         fail(f"{kind}: {failed} of {total} item(s) failed; details in {details}")
@@ -105,12 +110,13 @@ def table_command(n_range: str, c_grid: int, orientation: str, starts: int, samp
                                       max_items=max_items)
     paths = write_table(table, folder)
     nonempty = sum(bool(r.nonempty) for r in table.rows)
+    rate = _per_second(len(table.rows), table.elapsed)
     summary = {"rows": len(table.rows), "nonempty": nonempty, "backend": table.backend,
-               "elapsed": round(table.elapsed, 2), "seed": seed, "status": table.status,
-               "notes": table.notes, "files": paths, "store": str(store.path),
-               "failed": table.failed}
+               "elapsed": round(table.elapsed, 2), "rows_per_second": rate, "seed": seed,
+               "status": table.status, "notes": table.notes, "files": paths,
+               "store": str(store.path), "failed": table.failed}
     lines = [f"{len(table.rows)} rows ({nonempty} with real points) in {summary['elapsed']} s "
-             f"on {table.backend}; seed {seed}"]
+             f"({rate} rows/s) on {table.backend}; seed {seed}"]
     lines += [f"note: {note}" for note in table.notes]
     lines += [f"{kind}: {path}" for kind, path in paths.items()]
     emit(summary, as_json, None if as_json else "\n".join(lines))
@@ -149,13 +155,19 @@ def verify_command(n_range: str, out: str, quick: bool, small_n_starts: int, cer
                      max_items=max_items)
     cert = certify_report(rep, digits=certify_digits, seed=seed) if certify else None
     paths = write_verification_report(rep, folder, cert)
+    computed = int(rep.params.get("items_computed", 0))
     summary = {"summary": rep.summary, "status": rep.status, "files": paths,
-               "elapsed": rep.elapsed, "backend": rep.backend, "seed": seed}
+               "elapsed": rep.elapsed, "backend": rep.backend, "seed": seed,
+               "verdicts": len(rep.verdicts),
+               "verdicts_per_second": _per_second(len(rep.verdicts), rep.elapsed),
+               "items_computed": computed,
+               "items_per_second": _per_second(computed, rep.elapsed)}
     if cert is not None:
         summary["certified"] = {level: sum(c.level == level for c in cert.cells)
                                 for level in ("proved", "proved locally", "evidenced")}
-    lines = [f"verified N = {ns[0]}..{ns[-1]} in {rep.elapsed:.1f} s on {rep.backend}; "
-             f"seed {seed}"]
+    lines = [f"verified N = {ns[0]}..{ns[-1]} in {rep.elapsed:.1f} s on {rep.backend} "
+             f"({len(rep.verdicts)} verdicts, {summary['verdicts_per_second']}/s; {computed} "
+             f"items computed, {summary['items_per_second']}/s); seed {seed}"]
     for claim, cnt in rep.summary.items():
         lines.append(f"  {claim}: " + ", ".join(f"{k}: {v}" for k, v in cnt.items() if v))
     lines += [f"{kind}: {path}" for kind, path in paths.items()]

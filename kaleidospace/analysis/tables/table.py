@@ -410,7 +410,7 @@ def fibre_dimension_table(ns: Iterable[int], c_grid: int | Sequence[float] = 21,
                 labelled += _critical_rows(n, o, crit.get(f"{n}:{o}", []), base,
                                            [float(it.c) for it, _ in labelled
                                             if it.n == n and it.orientation == o])
-        sw = run_sweep([it for it, _ in labelled], desc="fibres", **common)
+        sw = run_sweep([it for it, _ in labelled], desc="fibres", unit="row", **common)
     rows = [summarise_row(it.n, it.orientation, float(it.c), lab, read_fibre_row(r),
                           sw.errors.get(i))
             for i, ((it, lab), r) in enumerate(zip(labelled, sw.results, strict=True))]
