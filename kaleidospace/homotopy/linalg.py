@@ -604,9 +604,12 @@ def augmented_solver(eq, regularisation: float = DEFAULT_REGULARISATION,
 
 
 @lru_cache(maxsize=512)
-def _gelsy_lwork(kind: str, m: int, n: int, nrhs: int) -> int:
-    query = lapack.zgelsy_lwork if kind == "c" else lapack.dgelsy_lwork
-    work, info = query(m, n, nrhs, 0.0)
+def _lwork(routine: str, kind: str, m: int, n: int, nrhs: int) -> int:
+    """Workspace size of the LAPACK least-squares ``routine`` ('gels' or 'gelsy') for an
+    (m, n) problem with nrhs right-hand sides, real (``kind`` 'f') or complex ('c'), from the
+    routine's workspace query (cached per size)."""
+    query = getattr(lapack, ("z" if kind == "c" else "d") + routine + "_lwork")
+    work, info = query(m, n, nrhs, *((0.0,) if routine == "gelsy" else ()))
     return max(int(np.real(work)), 1) if info == 0 else max(m, n, 1) * (n + 64 + nrhs)
 
 
@@ -652,7 +655,7 @@ def dense_min_norm(a: np.ndarray, b: np.ndarray, rcond: float | None = None,
     bb[:m] = b[:, None] if one else b
     solve = lapack.zgelsy if dtype.kind == "c" else lapack.dgelsy
     _, x, _, _, info = solve(np.array(a, dtype=dtype, order="F"), bb, np.zeros(n, np.int32),
-                             cond, _gelsy_lwork(dtype.kind, m, n, nrhs), overwrite_a=1,
+                             cond, _lwork("gelsy", dtype.kind, m, n, nrhs), overwrite_a=1,
                              overwrite_b=1)
     if info != 0:
         raise np.linalg.LinAlgError(f"gelsy failed (info {info})")
@@ -732,7 +735,7 @@ def min_norm_steps(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
         return out
     finite = np.all(np.isfinite(jac.reshape(kk, -1)), axis=1) & np.all(np.isfinite(rhs), axis=1)
     gels = lapack.zgels if dtype.kind == "c" else lapack.dgels
-    lwork = _gels_lwork(dtype.kind, m, k)
+    lwork = _lwork("gels", dtype.kind, m, k, 1)
     mn = min(m, k)
     for i in range(kk):
         if finite[i]:
@@ -751,9 +754,3 @@ def min_norm_steps(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
             out[i] = np.nan
     return out
 
-
-@lru_cache(maxsize=512)
-def _gels_lwork(kind: str, m: int, n: int) -> int:
-    query = lapack.zgels_lwork if kind == "c" else lapack.dgels_lwork
-    work, info = query(m, n, 1)
-    return max(int(np.real(work)), 1) if info == 0 else max(m, n, 1) * 64
