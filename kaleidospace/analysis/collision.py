@@ -55,6 +55,7 @@ from ..moduli.configuration import Configuration
 from ..results import DETAIL, Result, Status
 from .links import Linkage, default_hinge_length, linkage, strip_bands
 from .polytopes import (
+    clearance_scale,
     closed_polygon,
     pair_geometry,
     segment_distances,
@@ -197,9 +198,8 @@ def link_clearances(links: Sequence[Linkage], thickness: float = 0.0, tol: float
         lb = ub - radius[pr[:, 0]] - radius[pr[:, 1]]
         sel = pr[lb <= max(float(ub.min()), tol)]
         ta, tb = t[sel[:, 0]], t[sel[:, 1]]
-        scale = max(1.0, float(np.abs(ta).max()), float(np.abs(tb).max())) ** 2
         chosen.append((pr, sel))
-        tets.append((ta, tb, np.full(len(sel), scale)))
+        tets.append((ta, tb, np.full(len(sel), clearance_scale(ta, tb))))
     vals_all = (tetrahedra_clearances(np.concatenate([a for a, _, _ in tets]),
                                       np.concatenate([b for _, b, _ in tets]),
                                       np.concatenate([s for _, _, s in tets])) - thickness

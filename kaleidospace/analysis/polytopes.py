@@ -45,7 +45,8 @@ from ..errors import InvalidInputError
 
 __all__ = [
     "GJK_RTOL", "PolytopeDistance", "polytope_distance", "penetration_depth",
-    "signed_clearance", "tetrahedra_clearances", "segment_distances", "pair_geometry",
+    "signed_clearance", "clearance_scale", "tetrahedra_clearances", "segment_distances",
+    "pair_geometry",
     "closed_polygon",
 ]
 
@@ -360,6 +361,12 @@ _TRIPLES = np.array(list(itertools.combinations(range(4), 3)))
 _PAIRS = np.array(list(itertools.combinations(range(4), 2)))
 
 
+def clearance_scale(a: np.ndarray, b: np.ndarray) -> float:
+    """max(1, max |vertex coordinate| of ``a`` and ``b``)^2: the scale of the axis-length test
+    of :func:`tetrahedra_clearances` for the pairs of tetrahedra (a, b)."""
+    return max(1.0, float(np.abs(a).max()), float(np.abs(b).max())) ** 2
+
+
 def tetrahedra_clearances(a: object, b: object, scale: np.ndarray | None = None) -> np.ndarray:
     """Signed clearances of pairs of tetrahedra, vectorised: ``a``, ``b`` of shape (P, 4, 3).
 
@@ -369,8 +376,8 @@ def tetrahedra_clearances(a: object, b: object, scale: np.ndarray | None = None)
     and gives the depth; the distance of disjoint tetrahedra is the least of the
     vertex-triangle (2 x 16) and edge-edge (36) distances, among which a closest pair always
     is (one closest point can be taken at a vertex, or both on edges). A separating axis
-    counts when its length exceeds 1e-12 ``scale``; default ``scale`` max(1, max |vertex
-    coordinate| of the call)^2, or one value per pair (P,) (e.g. the scale of the call each
+    counts when its length exceeds 1e-12 ``scale``; default ``scale``
+    :func:`clearance_scale` of the call, or one value per pair (P,) (e.g. the scale of the call each
     pair would have had on its own, when the pairs of several linkages are computed together).
 
     Examples
@@ -397,7 +404,7 @@ def tetrahedra_clearances(a: object, b: object, scale: np.ndarray | None = None)
     axes = np.concatenate([fa, fb, cr], axis=1)
     norms = np.linalg.norm(axes, axis=2)
     if scale is None:
-        scale = max(1.0, float(np.abs(ta).max()), float(np.abs(tb).max())) ** 2
+        scale = clearance_scale(ta, tb)
     else:
         scale = np.asarray(scale, dtype=float).reshape(len(ta), 1)
     good = norms > 1e-12 * scale
