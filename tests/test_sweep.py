@@ -70,3 +70,40 @@ def test_dask_cluster_equals_local_run_on_fibre_samples():
         assert r["nonempty"] and r["best_residual"] <= 1e-11
         dims = r["samples"][0]["dimensions"]
         assert dims["zariski_dim"] == dims["complex_dim"] == dims["real_dim"] == 1
+
+
+def test_prestarted_pool_is_taken_over_and_gives_the_same_results():
+    from kaleidospace import workers
+
+    inline = run_sweep(_items(4), seed=5, workers=1, progress=False)
+    workers.prestart_pool(2, ("kaleidospace.analysis",))
+    try:
+        pool = workers.prestarted()
+        with workers.spawn_pool(2) as taken:          # the sweep's pool is the prestarted one
+            assert taken is pool and workers.prestarted() is None
+        workers.prestart_pool(2)
+        # a sweep on the pool it takes over gives the inline results
+        assert run_sweep(_items(4), seed=5, workers=2, progress=False).results == inline.results
+        assert workers.prestarted() is None
+        workers.prestart_pool(3)                      # a pool of another size is not used
+        other = workers.prestarted()
+        with workers.spawn_pool(2) as fresh:
+            assert fresh is not other and fresh.submit(abs, -2).result() == 2
+        assert workers.prestarted() is None
+        workers.prestart_pool(1)                      # one worker: nothing is started
+        assert workers.prestarted() is None
+    finally:
+        workers.discard_prestarted()
+
+
+def test_prestart_reads_the_pool_size_off_the_arguments():
+    from kaleidospace.cli import prestart_workers
+    from kaleidospace.workers import DEFAULT_WORKERS
+
+    assert prestart_workers(["--n", "6:9"]) == (DEFAULT_WORKERS if DEFAULT_WORKERS > 1
+                                                 else None)
+    assert prestart_workers(["--workers", "3", "--out", "x"]) == 3
+    assert prestart_workers(["--workers=4"]) == 4
+    for args in (["--workers", "1"], ["--help"], ["-h"], ["--scheduler", "tcp://h:1"],
+                 ["--scheduler=tcp://h:1"], ["--workers", "many"], ["--workers"]):
+        assert prestart_workers(args) is None, args

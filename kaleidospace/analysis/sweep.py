@@ -54,7 +54,6 @@ import json
 import os
 import socket
 import sys
-import threading
 import time
 import traceback
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -66,19 +65,20 @@ import numpy as np
 from ..errors import InvalidInputError
 from ..moduli.validation import check_positive_int, check_seed
 from ..results import Result, Status, to_jsonable
+from ..workers import (
+    DEFAULT_WORKERS,
+    PARENT_WATCH_INTERVAL,
+    THREAD_ENV,
+    limit_threads,
+    spawn_pool,
+    watch_parent,
+    worker_init,
+)
 from .store import ItemKey, ResultStore, StoreError, canonical_json
 
 __all__ = ["SweepItem", "SweepResult", "run_sweep", "register_task", "task_target",
            "item_seed", "registered_kinds", "DEFAULT_WORKERS", "THREAD_ENV", "watch_parent",
            "worker_init", "PARENT_WATCH_INTERVAL", "shared_pool"]
-
-#: environment variables set to "1" in every worker before numpy is imported there
-THREAD_ENV = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
-              "NUMEXPR_NUM_THREADS", "VECLIB_MAXIMUM_THREADS")
-#: default size of the local pool (the reference machine has 2 cores)
-DEFAULT_WORKERS = max(1, min(2, os.cpu_count() or 1))
-#: seconds between two checks of a worker's parent-death watchdog
-PARENT_WATCH_INTERVAL = 0.5
 
 #: kind -> 'module:function' of every registered task (filled by register_task)
 _REGISTRY: dict[str, str] = {}
@@ -165,43 +165,6 @@ def _resolve(target: str) -> Callable[[SweepItem, int], Any]:
     for part in name.split("."):
         obj = getattr(obj, part)
     return obj
-
-
-_THREADS_LIMITED = False
-
-
-def limit_threads() -> None:
-    """Limit BLAS/OpenMP to one thread in this process (env vars; threadpoolctl if present)."""
-    global _THREADS_LIMITED
-    for var in THREAD_ENV:
-        os.environ[var] = "1"
-    if _THREADS_LIMITED:
-        return
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:
-        pass
-    else:
-        threadpool_limits(1)
-    _THREADS_LIMITED = True
-
-
-def watch_parent(parent_pid: int, interval: float = PARENT_WATCH_INTERVAL) -> None:
-    """Start a daemon thread that ends this process (``os._exit``) once ``parent_pid`` is no
-    longer its parent: the parent died (even by SIGKILL) and the process was re-parented."""
-    def watch() -> None:
-        while True:
-            if os.getppid() != parent_pid:
-                os._exit(70)
-            time.sleep(interval)
-
-    threading.Thread(target=watch, name="kaleidospace-parent-watch", daemon=True).start()
-
-
-def worker_init(parent_pid: int) -> None:
-    """Initializer of the local pool's workers: one BLAS thread, and the parent watchdog."""
-    limit_threads()
-    watch_parent(parent_pid)
 
 
 def execute_item(target: str, item: Mapping[str, Any], seed: int) -> dict:
@@ -382,28 +345,6 @@ _SHARED_POOL: contextvars.ContextVar = contextvars.ContextVar("kaleidospace_shar
 
 
 @contextlib.contextmanager
-def _spawn_pool(n_workers: int):
-    """A local process pool of ``n_workers`` spawned workers with one BLAS thread each (the
-    thread limits are in the environment the workers inherit before they import numpy)."""
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
-
-    saved = {v: os.environ.get(v) for v in THREAD_ENV}
-    for v in THREAD_ENV:
-        os.environ[v] = "1"
-    try:
-        with ProcessPoolExecutor(max_workers=n_workers, mp_context=mp.get_context("spawn"),
-                                 initializer=worker_init, initargs=(os.getpid(),)) as pool:
-            yield pool
-    finally:
-        for v, old in saved.items():
-            if old is None:
-                os.environ.pop(v, None)
-            else:
-                os.environ[v] = old
-
-
-@contextlib.contextmanager
 def shared_pool(workers: int | None = None, scheduler: str | Any | None = None):
     """Run the local sweeps of the enclosed block on one process pool (e.g. the extremes and
     then the fibres of a table): the workers are spawned, and import the package, once instead
@@ -414,7 +355,7 @@ def shared_pool(workers: int | None = None, scheduler: str | Any | None = None):
     if n <= 1 or scheduler is not None:
         yield None
         return
-    with _spawn_pool(n) as pool:
+    with spawn_pool(n) as pool:
         token = _SHARED_POOL.set((n, pool))
         try:
             yield pool
@@ -428,7 +369,7 @@ def _run_pool(n_workers: int, jobs: Sequence[tuple[int, list[int]]], items: list
     shared = _SHARED_POOL.get()
     with contextlib.ExitStack() as stack:
         pool = (shared[1] if shared is not None and shared[0] >= n_workers
-                else stack.enter_context(_spawn_pool(n_workers)))
+                else stack.enter_context(spawn_pool(n_workers)))
         _run_on(pool, jobs, items, seeds, targets, accept, progress_bar)
 
 

@@ -19,6 +19,7 @@ import click
 
 from .. import __version__
 from ..errors import ConvergenceError, KaleidospaceError
+from ..workers import DEFAULT_WORKERS, discard_prestarted, prestart_pool
 
 __all__ = ["cli", "main", "COMMAND_MODULES"]
 
@@ -33,8 +34,48 @@ COMMAND_MODULES = {
 }
 
 
+#: sweep commands whose local pool is started before their module is imported, so that the
+#: workers import the analysis (about 2 s) while this process imports the command (3-4 s):
+#: command -> the modules its workers import first
+PRESTART = {"table": ("kaleidospace.analysis",), "verify": ("kaleidospace.analysis",)}
+
+
+def prestart_workers(args: list[str]) -> int | None:
+    """The local pool size a sweep command with these arguments will use, read off them before
+    they are parsed (``--workers K``, default 2), or None when it uses no local pool (``--help``,
+    ``--scheduler``, one worker) or the arguments do not say clearly. Only a guess for
+    :func:`~kaleidospace.workers.prestart_pool`: a pool the sweep does not take over is ended."""
+    n = DEFAULT_WORKERS
+    for i, arg in enumerate(args):
+        if arg in ("-h", "--help") or arg.startswith("--scheduler"):
+            return None
+        if arg.startswith("--workers"):
+            value = arg.partition("=")[2] if "=" in arg else (args[i + 1] if i + 1 < len(args)
+                                                              else "")
+            try:
+                n = int(value)
+            except ValueError:
+                return None
+    return n if n >= 2 else None
+
+
 class _LazyGroup(click.Group):
-    """A group whose commands are imported from :data:`COMMAND_MODULES` when first used."""
+    """A group whose commands are imported from :data:`COMMAND_MODULES` when first used; the
+    pool of a sweep command (:data:`PRESTART`) is started before its module is imported and
+    ended when the command ends, if its sweep did not take it over."""
+
+    def resolve_command(self, ctx: click.Context, args: list[str]):
+        if args and args[0] in PRESTART:
+            n = prestart_workers(list(args[1:]))
+            if n is not None:
+                prestart_pool(n, PRESTART[args[0]])
+        return super().resolve_command(ctx, args)
+
+    def invoke(self, ctx: click.Context):
+        try:
+            return super().invoke(ctx)
+        finally:
+            discard_prestarted()
 
     def list_commands(self, ctx: click.Context) -> list[str]:
         return sorted(name for name in COMMAND_MODULES if self._find(name) is not None)

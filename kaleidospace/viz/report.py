@@ -114,26 +114,40 @@ def _scatter(ax, rows: list[TableRow], kind: str, vmax: int):
 
 
 def plot_table(table: FibreTable, path: str | Path) -> None:
-    """Dimension over (N, c): one panel per (orientation, kind); empty fibres grey."""
+    """Dimension over (N, c): one panel per (orientation, kind), empty fibres grey, one colour
+    bar for all panels (they share the scale 0..max N - 5) and shared axes (each colour bar and
+    tick set costs as much to draw as a panel: the plot took 2.3-2.8 s with one bar per panel,
+    1.4 s like this)."""
     orients = sorted({r.orientation for r in table.rows})
-    fig, axes = plt.subplots(len(orients), len(DIMENSION_KINDS), squeeze=False,
-                             figsize=(4.2 * len(DIMENSION_KINDS), 3.2 * len(orients)))
+    nk = len(DIMENSION_KINDS)
+    fig, axes = plt.subplots(len(orients), nk, squeeze=False, sharex=True, sharey=True,
+                             figsize=(4.2 * nk, 3.2 * len(orients)))
     vmax = max([r.n - 5 for r in table.rows] + [1])
+    ns = sorted({r.n for r in table.rows})
+    sc = None
     for i, o in enumerate(orients):
         rows = [r for r in table.rows if r.orientation == o]
         for j, kind in enumerate(DIMENSION_KINDS):
             ax = axes[i][j]
             sc = _scatter(ax, rows, kind, vmax)
             ax.set_title(f"{o}: {kind} dimension", fontsize=9)
-            ax.set_xlabel("c = cos(nu)")
-            ax.set_ylabel("N")
-            ax.set_xlim(-1.05, 1.05)
-            fig.colorbar(sc, ax=ax)
+            if i == len(orients) - 1:
+                ax.set_xlabel("c = cos(nu)")
+            if j == 0:
+                ax.set_ylabel("N")
+    axes[0][0].set_xlim(-1.05, 1.05)
+    if len(ns) <= 16:
+        axes[0][0].set_yticks(ns)
     axes[0][0].legend(fontsize=6, loc="lower left")
     # fixed margins instead of tight_layout: the layout pass drew the figure once more (a third
-    # of the plot's time); the panels, labels and colour bars fit these margins for 1-2 rows
-    fig.subplots_adjust(left=0.05, right=0.985, bottom=0.09 if len(orients) > 1 else 0.15,
-                        top=0.95 if len(orients) > 1 else 0.9, wspace=0.3, hspace=0.4)
+    # of the plot's time); the panels, labels and the colour bar fit these margins for 1-2 rows
+    bottom, top = (0.09, 0.95) if len(orients) > 1 else (0.15, 0.9)
+    fig.subplots_adjust(left=0.05, right=0.92, bottom=bottom, top=top, wspace=0.12,
+                        hspace=0.3)
+    cbar = fig.colorbar(sc, cax=fig.add_axes((0.935, bottom, 0.012, top - bottom)),
+                        label="dimension")
+    if vmax <= 16:
+        cbar.set_ticks(range(vmax + 1))
     save_figure(fig, path, dpi=110)
     plt.close(fig)
 
@@ -197,6 +211,12 @@ def verification_markdown(report: VerificationReport,
     return "\n".join(lines) + "\n"
 
 
+def _report_margins(fig) -> None:
+    """Fixed margins for the one-panel report figures instead of ``tight_layout`` (whose layout
+    pass draws the figure once more: about 40% of the figure's time)."""
+    fig.subplots_adjust(left=0.16, right=0.97, bottom=0.14, top=0.91)
+
+
 def _n_arccos_figure(report: VerificationReport, path: Path) -> bool:
     try:
         v = report.verdict("n_arccos")
@@ -213,7 +233,7 @@ def _n_arccos_figure(report: VerificationReport, path: Path) -> bool:
     ax.set_xlabel("N")
     ax.set_ylabel("N arccos(c*_N)")
     ax.set_title("anti-oriented extreme value", fontsize=9)
-    fig.tight_layout()
+    _report_margins(fig)
     save_figure(fig, path, dpi=110)
     plt.close(fig)
     return True
@@ -233,7 +253,7 @@ def _energy_figure(report: VerificationReport, path: Path) -> bool:
     ax.set_ylabel("(max - min) / |mean|")
     ax.set_title("energy variation along the extreme fibres", fontsize=9)
     ax.legend(fontsize=6)
-    fig.tight_layout()
+    _report_margins(fig)
     save_figure(fig, path, dpi=110)
     plt.close(fig)
     return True
