@@ -134,3 +134,32 @@ def test_verify_items_longest_first_is_a_permutation():
     order = _longest_first(items)
     assert sorted(map(repr, order)) == sorted(map(repr, items))
     assert order[0].params["check"] == "anti_fibre" and order[0].n == 11
+
+
+def test_stacked_projected_hessians_are_the_svd_kernel_hessians():
+    """The stacked kernel bases (QR of J^T) and eigenproblems at the points of a traced loop
+    give the spectrum of the Hessian of the Lagrangian on ker J computed independently (the SVD
+    kernel of J, dense H): a Morse-Bott maximum circle, inertia (N-6, 1, 0), at every point."""
+    from kaleidospace.homotopy.kkt import hessian_dense, projected_hessians
+    from kaleidospace.numerics.rank import null_space, numerical_rank, numerical_ranks
+
+    n = 9
+    loop = trace_extreme_fibre(n, "anti", seed=2)
+    curve = KktCurve(n, "anti", loop.sense)
+    xs = np.array([curve.eq.join(h, loop.c) for h in loop.hinges[::4]])
+    lams = np.asarray(loop.multipliers[::4])
+    phs = projected_hessians(curve.eq, xs, lams, loop.sense)
+    assert len(phs) == len(xs) > 5
+    for x, lam, ph in zip(xs, lams, phs, strict=True):
+        basis, ev = null_space(curve.eq.jacobian_dense(x))
+        h = -hessian_dense(curve.eq, lam)
+        ref = np.sort(np.linalg.eigvalsh(basis.T @ h @ basis))[::-1]
+        assert ph.basis.shape == basis.shape and ph.jacobian.rank == ev.rank
+        assert np.max(np.abs(ph.eigenvalues - ref)) < 1e-12 * max(1.0, np.max(np.abs(ref)))
+        assert ph.inertia.counts == (n - 6, 1, 0)
+    # the stacked ranks are the one-matrix ranks, singular value for singular value
+    jacs = curve.eq.jacobian_dense(xs)[:, :, :-1]
+    assert [r.singular_values for r in numerical_ranks(jacs)] == \
+        [numerical_rank(j).singular_values for j in jacs]
+    with pytest.raises(InvalidInputError):
+        projected_hessians(curve.eq, xs, lams[:-1])

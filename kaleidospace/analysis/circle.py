@@ -57,7 +57,13 @@ import numpy as np
 from ..errors import ConvergenceError, InvalidInputError
 from ..homotopy.extreme import ExtremeResult, default_sense, extreme_value
 from ..homotopy.images import InvolutionResult, involution_check
-from ..homotopy.kkt import KKTSolver, kkt_dense, kkt_residual, multipliers, projected_hessian
+from ..homotopy.kkt import (
+    KKTSolver,
+    kkt_dense,
+    kkt_residual,
+    multipliers,
+    projected_hessians,
+)
 from ..homotopy.tracing import TraceCode, TraceOptions, curve_tangent, foot_point, trace_curve
 from ..moduli.configuration import Configuration
 from ..moduli.equations import KaleidocycleEquations
@@ -70,7 +76,7 @@ from ..moduli.validation import (
     check_tolerance,
 )
 from ..numerics.alignment import align, distance_mod_o3, distances_mod_o3
-from ..numerics.rank import numerical_rank
+from ..numerics.rank import numerical_ranks
 from ..results import DETAIL, Result, Status
 
 __all__ = ["MAX_TOL", "CIRCLE_TRACE_OPTIONS", "FibreLoop", "CircleTestResult", "KktCurve",
@@ -288,11 +294,13 @@ def _start(curve: KktCurve, n: int, orientation: str, seed: int,
 def _dimensions(curve: KktCurve, zs: np.ndarray) -> dict:
     """Fibre-Jacobian rank evidence and projected-Hessian kernel at every loop point."""
     eq, k = curve.eq, curve.k
-    ranks, zero, gap = [], [], []
+    zs = np.asarray(zs, dtype=float)
+    zero, gap = [], []
     kernels = []
-    for z in zs:
-        ranks.append(numerical_rank(eq.jacobian_dense(z[:k])[:, :-1]))  # c fixed: no c column
-        ph = projected_hessian(eq, z[:k], z[k:], curve.sense)
+    # the fibre Jacobians (c fixed: no c column) and the projected Hessians of all the loop
+    # points in stacked LAPACK calls (the same rank rule and numbers as one call per point)
+    ranks = numerical_ranks(eq.jacobian_dense(zs[:, :k])[:, :, :-1])
+    for ph in projected_hessians(eq, zs[:, :k], zs[:, k:], curve.sense):
         kernels.append(ph.kernel_dimension)
         mu = np.sort(np.abs(ph.eigenvalues)) / ph.inertia.scale
         zero.append(float(mu[0]) if mu.size else float("nan"))

@@ -36,9 +36,9 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-import scipy.linalg as la
 import scipy.sparse as sp
 
+from ..errors import InvalidInputError
 from ..moduli.equations import KaleidocycleEquations
 from ..numerics.hinges import predecessors, successors
 from ..numerics.rank import (
@@ -47,7 +47,7 @@ from ..numerics.rank import (
     RankEvidence,
     inertia,
     null_space,
-    rank_evidence,
+    numerical_ranks,
 )
 from .linalg import (
     AugmentedSolver,
@@ -61,7 +61,7 @@ __all__ = ["kkt_residual", "kkt_matrix", "kkt_dense", "gradient_of_constraints_t
            "hessian_of_lagrangian",
            "hessian_pattern", "hessian_values", "hessian_dense", "KKTSolver",
            "kkt_sites", "bordered_kkt", "multipliers", "projected_gradient", "ProjectedHessian",
-           "projected_hessian"]
+           "projected_hessian", "projected_hessians"]
 
 
 def _full_b(eq: KaleidocycleEquations, x: np.ndarray) -> tuple[np.ndarray, object]:
@@ -402,21 +402,21 @@ class ProjectedHessian:
         return self.vectors[:, 0] if self.vectors.shape[1] else None
 
 
-def _tangent_basis(jac: np.ndarray) -> tuple[np.ndarray, RankEvidence]:
-    """Orthonormal basis of ker J and the rank evidence of J (its singular values).
+def _tangent_bases(jacs: np.ndarray) -> list[tuple[np.ndarray, RankEvidence]]:
+    """Orthonormal bases of ker J and the rank evidence of J (its singular values) for a stack
+    of Jacobians (K, m, k).
 
-    J^T = Q R (complete QR): when J has full row rank m (the generic case at a point of M_N),
-    ker J is spanned by the last columns of Q and the singular values of J are those of R,
-    which is several times cheaper than the full SVD; otherwise the SVD of
-    :func:`kaleidospace.numerics.rank.null_space` decides.
+    J^T = Q R (complete QR, stacked): when J has full row rank m (the generic case at a point
+    of M_N), ker J is spanned by the last columns of Q and the singular values of J are those
+    of R, which is several times cheaper than the full SVD; otherwise the SVD of
+    :func:`kaleidospace.numerics.rank.null_space` decides (that point alone).
     """
-    m, k = jac.shape
-    if 0 < m < k:
-        q, r = np.linalg.qr(jac.T, mode="complete")
-        ev = rank_evidence(la.svdvals(r[:m]))
-        if ev.rank == m:
-            return q[:, m:], ev
-    return null_space(jac)
+    _, m, k = jacs.shape
+    if not 0 < m < k:
+        return [null_space(j) for j in jacs]
+    q, r = np.linalg.qr(np.swapaxes(jacs, 1, 2), mode="complete")
+    return [(q[i, :, m:], ev) if ev.rank == m else null_space(jacs[i])
+            for i, ev in enumerate(numerical_ranks(r[:, :m]))]
 
 
 #: the projected Hessian multiplies a dense H up to this many unknowns (a sparse H beyond)
@@ -426,30 +426,75 @@ DENSE_HESSIAN_MAX = 300
 def projected_hessian(eq: KaleidocycleEquations, x: np.ndarray, lam: np.ndarray,
                       sense: int = 1, rtol: float = INERTIA_RTOL) -> ProjectedHessian:
     """The projected Hessian of L = sense * c - lam . F at the gauge point x (dense kernel
-    basis, Hessian and eigenproblem on one BLAS thread; see :class:`ProjectedHessian`)."""
+    basis, Hessian and eigenproblem on one BLAS thread; see :class:`ProjectedHessian`); the
+    one-point case of :func:`projected_hessians`."""
+    x = np.asarray(x, dtype=float)
+    return projected_hessians(eq, x[None], np.asarray(lam, dtype=float)[None], sense, rtol)[0]
+
+
+#: points per stacked LAPACK call of :func:`projected_hessians` (bounds the (K, k, k) arrays)
+HESSIAN_CHUNK = 64
+
+
+def projected_hessians(eq: KaleidocycleEquations, xs: np.ndarray, lams: np.ndarray,
+                       sense: int = 1, rtol: float = INERTIA_RTOL) -> list[ProjectedHessian]:
+    """:func:`projected_hessian` at the rows of ``xs`` (K, k) with the multipliers ``lams``
+    (K, m): the kernel bases, the products and the eigenproblems of up to
+    :data:`HESSIAN_CHUNK` points in one stacked LAPACK call each (e.g. the points of a traced
+    loop); the same numbers as one call per point."""
+    xs = np.asarray(xs, dtype=float)
+    lams = np.asarray(lams, dtype=float)
+    if xs.ndim != 2 or lams.ndim != 2 or xs.shape[0] != lams.shape[0]:
+        raise InvalidInputError(f"xs (K, k) and lams (K, m) must be stacks of the same length, "
+                                f"got {xs.shape} and {lams.shape}")
     with single_blas_thread():
-        return _projected_hessian(eq, x, lam, sense, rtol)
+        out: list[ProjectedHessian] = []
+        for i in range(0, xs.shape[0], HESSIAN_CHUNK):
+            out += _projected_hessians(eq, xs[i:i + HESSIAN_CHUNK], lams[i:i + HESSIAN_CHUNK],
+                                       int(sense), rtol)
+        return out
 
 
-def _projected_hessian(eq: KaleidocycleEquations, x: np.ndarray, lam: np.ndarray, sense: int,
-                       rtol: float) -> ProjectedHessian:
-    basis, ev_j = _tangent_basis(eq.jacobian_dense(np.asarray(x, dtype=float)))
+def _projected_hessians(eq: KaleidocycleEquations, xs: np.ndarray, lams: np.ndarray,
+                        sense: int, rtol: float) -> list[ProjectedHessian]:
+    bases = _tangent_bases(eq.jacobian_dense(xs))
     rows, cols = hessian_pattern(eq)
-    hv = -hessian_values(eq, lam)
+    hvs = np.array([-hessian_values(eq, lam) for lam in lams])
     k = eq.n_unknowns
-    if basis.shape[1]:
-        if k <= DENSE_HESSIAN_MAX:
-            # H dense (the basis is dense anyway): one scatter and one matrix product instead
-            # of a sparse matrix built per call (about 0.7 ms of a 3 ms check at N = 50)
-            h = np.zeros((k, k))
-            h[rows, cols] = hv
-            hz = h @ basis
-        else:
-            hz = sp.csr_matrix((hv, (rows, cols)), shape=(k, k)) @ basis
-        proj = basis.T @ hz
-        mu, vecs = np.linalg.eigh(0.5 * (proj + proj.T))
-        mu, vecs = mu[::-1], basis @ vecs[:, ::-1]
+    dims = {b.shape[1] for b, _ in bases}
+    if len(dims) == 1 and dims != {0} and k <= DENSE_HESSIAN_MAX:
+        # one kernel dimension (the generic case): H dense (the basis is dense anyway; a
+        # sparse H built per call was 0.7 ms of a 3 ms check at N = 50), one scatter, and
+        # stacked products and eigenproblems
+        basis = np.stack([b for b, _ in bases])
+        h = np.zeros((len(bases), k, k))
+        h[:, rows, cols] = hvs
+        proj = np.swapaxes(basis, 1, 2) @ (h @ basis)
+        mu, vecs = np.linalg.eigh(0.5 * (proj + np.swapaxes(proj, 1, 2)))
+        vecs = basis @ vecs
+        spectra = [(mu[i, ::-1], vecs[i, :, ::-1]) for i in range(len(bases))]
     else:
-        mu, vecs = np.zeros(0), np.zeros((k, 0))
-    scale = max(float(np.max(np.abs(hv))) if hv.size else 0.0, 1e-300)
-    return ProjectedHessian(mu, vecs, basis, inertia(mu, scale, rtol), ev_j, int(sense))
+        spectra = [_one_projected(basis, hv, rows, cols, k)
+                   for (basis, _), hv in zip(bases, hvs, strict=True)]
+    out = []
+    for (basis, ev_j), hv, (mu, vecs) in zip(bases, hvs, spectra, strict=True):
+        scale = max(float(np.max(np.abs(hv))) if hv.size else 0.0, 1e-300)
+        out.append(ProjectedHessian(mu, vecs, basis, inertia(mu, scale, rtol), ev_j, sense))
+    return out
+
+
+def _one_projected(basis: np.ndarray, hv: np.ndarray, rows: np.ndarray, cols: np.ndarray,
+                   k: int) -> tuple[np.ndarray, np.ndarray]:
+    """(eigenvalues descending, directions) of basis^T H basis at one point (H dense up to
+    DENSE_HESSIAN_MAX unknowns, sparse beyond)."""
+    if not basis.shape[1]:
+        return np.zeros(0), np.zeros((k, 0))
+    if k <= DENSE_HESSIAN_MAX:
+        h = np.zeros((k, k))
+        h[rows, cols] = hv
+        hz = h @ basis
+    else:
+        hz = sp.csr_matrix((hv, (rows, cols)), shape=(k, k)) @ basis
+    proj = basis.T @ hz
+    mu, vecs = np.linalg.eigh(0.5 * (proj + proj.T))
+    return mu[::-1], basis @ vecs[:, ::-1]

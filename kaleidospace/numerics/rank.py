@@ -41,8 +41,8 @@ import scipy.sparse as sp
 from ..errors import InvalidInputError
 
 __all__ = ["RANK_RTOL", "GAP_MARGIN", "INERTIA_RTOL", "RankEvidence", "rank_evidence",
-           "singular_values", "numerical_rank", "null_space", "column_space", "Inertia",
-           "inertia"]
+           "singular_values", "numerical_rank", "numerical_ranks", "null_space", "column_space",
+           "Inertia", "inertia"]
 
 #: relative singular-value cut: sigma > RANK_RTOL * sigma_max counts towards the rank
 RANK_RTOL = 1e-8
@@ -123,6 +123,20 @@ def singular_values(a) -> np.ndarray:
 def numerical_rank(a, rtol: float = RANK_RTOL, margin: float = GAP_MARGIN) -> RankEvidence:
     """Numerical rank of the matrix ``a`` (dense or sparse) with its evidence."""
     return rank_evidence(singular_values(a), rtol, margin)
+
+
+def numerical_ranks(a, rtol: float = RANK_RTOL,
+                    margin: float = GAP_MARGIN) -> list[RankEvidence]:
+    """:func:`numerical_rank` of every matrix of a dense stack ``a`` (K, m, n), the singular
+    values from one stacked SVD (LAPACK gesdd per matrix, as :func:`singular_values`)."""
+    a = np.asarray(a)
+    if a.ndim != 3:
+        raise InvalidInputError(f"a must be a stack of matrices (K, m, n), got shape {a.shape}")
+    if a.shape[0] == 0:
+        return []
+    if 0 in a.shape[1:]:
+        return [rank_evidence(np.zeros(0), rtol, margin) for _ in range(a.shape[0])]
+    return [rank_evidence(sv, rtol, margin) for sv in np.linalg.svd(a, compute_uv=False)]
 
 
 def null_space(a, rtol: float = RANK_RTOL,
