@@ -39,6 +39,30 @@ def test_stacked_residual_and_jacobian_equal_the_one_point_values(c, gauge):
                 assert np.max(np.abs(rc[k] - one)) <= 1e-15 * max(1.0, np.abs(one).max())
 
 
+@pytest.mark.parametrize("gauge", [False, True])
+@pytest.mark.parametrize("c", [None, 0.3])
+def test_one_real_point_residual_is_the_stacked_and_the_plain_formula(c, gauge):
+    """The one-point real residual (one gather, the Newton loops' path) gives the stacked
+    evaluator's values to 2 ulp of their scale (bitwise on the reference machine) and the plain
+    formulas |b_n|^2 - 1, <b_n, b_{n+1}> - c, sum b_{n+1} x b_n (b_N = s b_0)."""
+    rng = np.random.default_rng(4)
+    for n in (3, 7, 8, 16, 41):
+        for o in ("anti", "oriented"):
+            eq = KaleidocycleEquations(n, o, c=c, gauge=gauge)
+            for x in rng.normal(size=(6, eq.n_unknowns)) * np.array([[1e-3], [1], [1], [1],
+                                                                       [1e3], [1]]):
+                r = eq.residual(x)
+                stacked = eq.residual(x[None])[0]
+                assert r.shape == (eq.n_equations,)
+                assert np.max(np.abs(r - stacked)) <= 4.5e-16 * max(1.0, np.abs(stacked).max())
+                b, cc = eq.split(x)
+                nxt = np.vstack([b[1:], eq.sign * b[:1]])
+                plain = np.concatenate([(np.sum(b * b, axis=1) - 1.0)[1 if gauge else 0:],
+                                        np.sum(b * nxt, axis=1) - cc,
+                                        np.cross(nxt, b).sum(axis=0)])
+                assert np.max(np.abs(r - plain)) <= 1e-13 * max(1.0, np.abs(plain).max())
+
+
 def test_per_point_c_needs_a_fixed_c_form():
     eq = KaleidocycleEquations(7, "anti")
     with pytest.raises(ValueError, match="fixed-c"):

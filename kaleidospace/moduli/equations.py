@@ -187,6 +187,9 @@ class KaleidocycleEquations:
         ``x`` may be a stack (K, n_unknowns) of points (float or complex): the residuals
         (K, n_equations), one vectorised pass. ``c`` (K,) evaluates each point of a stack on
         its own fibre (fixed-c forms only; default the form's c)."""
+        if c is None and isinstance(x, np.ndarray) and x.dtype == np.float64 \
+                and x.shape == (self.n_unknowns,):
+            return self._residual_point(x)
         b, cc = self._split_view(x)
         if c is not None:
             if self.c_free:
@@ -214,6 +217,23 @@ class KaleidocycleEquations:
         if self.gauge:
             norm = norm[..., 1:]
         return np.concatenate([norm, dot, closure], axis=-1)
+
+    def _residual_point(self, x: np.ndarray) -> np.ndarray:
+        """:meth:`residual` of one real point (the Newton loops): the same arithmetic in the
+        same order, bitwise, with a third fewer numpy calls. One gather from (x, 0, 1, c) and
+        its negative gives b, b_{n+1} (the wrap s b_0 from the negative copy) and the permuted
+        coordinates of the cross products, each (3, N); the three terms of |b_n|^2 and
+        <b_n, b_{n+1}> are added in the order numpy's einsum adds them, ((0) + (2)) + (1)."""
+        tail = (0.0, 1.0, 0.0 if self.c is None else self.c)
+        base = np.concatenate([x, tail])
+        g = np.concatenate([base, -base])[_residual_gather(self.n, self.sign, self.c_free,
+                                                           self.gauge)]
+        sq = g[0] * g[:2]                       # b * b and b * b_{n+1}: (2, 3, N)
+        nd = (sq[:, 0] + sq[:, 2]) + sq[:, 1]
+        nd[0] -= 1.0
+        nd[1] -= x[-1] if self.c_free else self.c
+        closure = (g[2] * g[3] - g[4] * g[5]).sum(axis=-1)
+        return np.concatenate([nd[0, 1:] if self.gauge else nd[0], nd[1], closure])
 
     # ----------------------------------------------------------------- Jacobian
     def _full_jacobian_coo(self, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -339,6 +359,22 @@ def _gauge_gather(n: int, c_free: bool) -> np.ndarray:
     idx[:3] = (k, k, k + 1)            # b_0 = e_3
     idx[3:6] = (0, k, 1)               # b_1 = (x_0, 0, x_1)
     idx[6:] = np.arange(2, 3 * n - 4)
+    idx.setflags(write=False)
+    return idx
+
+
+@lru_cache(maxsize=256)
+def _residual_gather(n: int, sign: int, c_free: bool, gauge: bool) -> np.ndarray:
+    """Indices (6, 3, N) into (base, -base), base = (x, 0, 1, c), of b, b_{n+1} (b_N = s b_0)
+    and the coordinates (b_{n+1})_{1,2,0}, b_{2,0,1}, (b_{n+1})_{2,0,1}, b_{1,2,0} of the cross
+    products b_{n+1} x b_n, for :meth:`KaleidocycleEquations._residual_point`."""
+    size = 3 * n - (4 if gauge else 0) + (1 if c_free else 0) + 3
+    bt = (_gauge_gather(n, c_free) if gauge else np.arange(3 * n)).reshape(n, 3).T
+    nt = np.empty((3, n), dtype=np.int64)
+    nt[:, :-1] = bt[:, 1:]
+    nt[:, -1] = bt[:, 0] + (size if sign < 0 else 0)
+    p, q = [1, 2, 0], [2, 0, 1]
+    idx = np.stack([bt, nt, nt[p], bt[q], nt[q], bt[p]])
     idx.setflags(write=False)
     return idx
 
