@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 
@@ -102,8 +103,12 @@ def test_prestart_reads_the_pool_size_off_the_arguments():
 
     assert prestart_workers(["--n", "6:9"]) == (DEFAULT_WORKERS if DEFAULT_WORKERS > 1
                                                  else None)
-    assert prestart_workers(["--workers", "3", "--out", "x"]) == 3
-    assert prestart_workers(["--workers=4"]) == 4
+    assert prestart_workers(["--workers", "2", "--out", "x"]) == 2
+    assert prestart_workers(["--workers=2"]) == 2
+    # more workers than cores are left to the sweep (it starts no more than it has items for)
+    cores = max(DEFAULT_WORKERS, os.cpu_count() or 1)
+    assert prestart_workers([f"--workers={cores}"]) == cores
     for args in (["--workers", "1"], ["--help"], ["-h"], ["--scheduler", "tcp://h:1"],
-                 ["--scheduler=tcp://h:1"], ["--workers", "many"], ["--workers"]):
+                 ["--scheduler=tcp://h:1"], ["--workers", "many"], ["--workers"],
+                 ["--workers", str(cores + 1)], ["--workers", "1000000"]):
         assert prestart_workers(args) is None, args

@@ -13,6 +13,7 @@ with code 1 and one line.
 from __future__ import annotations
 
 import importlib
+import os
 import sys
 
 import click
@@ -43,7 +44,8 @@ PRESTART = {"table": ("kaleidospace.analysis",), "verify": ("kaleidospace.analys
 def prestart_workers(args: list[str]) -> int | None:
     """The local pool size a sweep command with these arguments will use, read off them before
     they are parsed (``--workers K``, default 2), or None when it uses no local pool (``--help``,
-    ``--scheduler``, one worker) or the arguments do not say clearly. Only a guess for
+    ``--scheduler``, one worker), asks for more workers than there are cores, or the arguments
+    do not say clearly. Only a guess for
     :func:`~kaleidospace.workers.prestart_pool`: a pool the sweep does not take over is ended."""
     n = DEFAULT_WORKERS
     for i, arg in enumerate(args):
@@ -56,16 +58,21 @@ def prestart_workers(args: list[str]) -> int | None:
                 n = int(value)
             except ValueError:
                 return None
-    return n if n >= 2 else None
+    # more workers than cores: left to the sweep, which starts no more than it has items for
+    return n if 2 <= n <= max(DEFAULT_WORKERS, os.cpu_count() or 1) else None
 
 
 class _LazyGroup(click.Group):
     """A group whose commands are imported from :data:`COMMAND_MODULES` when first used; the
-    pool of a sweep command (:data:`PRESTART`) is started before its module is imported and
-    ended when the command ends, if its sweep did not take it over."""
+    pool of a sweep command (:data:`PRESTART`) is started before its module is imported (not
+    when it already is: a later command of the same process) and ended when the command ends,
+    if its sweep did not take it over."""
 
     def resolve_command(self, ctx: click.Context, args: list[str]):
-        if args and args[0] in PRESTART:
+        # only while the command's module is still to be imported (the first command of a
+        # process): that import is what the workers' start overlaps
+        if (args and args[0] in PRESTART
+                and f"{__name__}.{COMMAND_MODULES[args[0]]}" not in sys.modules):
             n = prestart_workers(list(args[1:]))
             if n is not None:
                 prestart_pool(n, PRESTART[args[0]])

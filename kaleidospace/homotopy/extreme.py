@@ -171,12 +171,13 @@ class ExtremeResult(Result):
 
 # ---------------------------------------------------------------------------- helpers
 def _project(eq: KaleidocycleEquations, x: np.ndarray, atol: float = 1e-13,
-             stepper: MinNormStepper | None = None):
-    """Minimum-norm Newton onto {F = 0} (25 iterations); ``stepper`` reuses workspaces."""
+             stepper: MinNormStepper | None = None, f0: np.ndarray | None = None):
+    """Minimum-norm Newton onto {F = 0} (25 iterations); ``stepper`` reuses workspaces,
+    ``f0`` is F(x) when known."""
     opt = NewtonOptions(atol=atol, max_iters=25)
     if stepper is None:
-        return project(eq, x, opt)
-    return project(eq, x, opt, stepper=stepper)
+        return project(eq, x, opt, f0=f0)
+    return project(eq, x, opt, stepper=stepper, f0=f0)
 
 
 def random_start(eq: KaleidocycleEquations, rng: np.random.Generator) -> np.ndarray | None:
@@ -216,7 +217,10 @@ def _sqp_ascent(eq, x, sense, max_iters=200, grad_tol=1e-9, mu=1.0):
     stepper = MinNormStepper(eq, dense=False)
     k = x.size
     c = x[-1]
-    lam, g = projected_gradient(eq, x, sense, stepper.solver)
+    # F(x) and J(x)'s values at the current point, each evaluated once per accepted point
+    # (the KKT factorisations after rejected trials and the projected gradient reuse them)
+    fx, jv = eq.residual(x), eq.jacobian_values(x)
+    lam, g = projected_gradient(eq, x, sense, stepper.solver, jac_values=jv)
     gn = float(np.linalg.norm(g))
     rhs = np.zeros(k + eq.n_equations)
     steps = 0
@@ -226,9 +230,9 @@ def _sqp_ascent(eq, x, sense, max_iters=200, grad_tol=1e-9, mu=1.0):
             break
         rhs[:k] = 0.0
         rhs[k - 1] = sense
-        rhs[k:] = -eq.residual(x)
+        rhs[k:] = -fx
         try:
-            sol = kkt.factor(x, lam, mu, rhs=rhs)
+            sol = kkt.factor(x, lam, mu, rhs=rhs, jac_values=jv)
         except (np.linalg.LinAlgError, ValueError):
             mu *= 4.0
             continue
@@ -236,14 +240,17 @@ def _sqp_ascent(eq, x, sense, max_iters=200, grad_tol=1e-9, mu=1.0):
         loose = gn > ASCENT_LOOSE_GRADIENT
         atol, slack = (ASCENT_LOOSE_ATOL, 10 * ASCENT_LOOSE_ATOL) if loose else (1e-12, 0.0)
         # a trial that the linearisation leaves far off M_N is rejected before its projection
-        # (which would cost 7-11 Newton steps and rarely gains): as a failed projection
-        trial = (_project(eq, xt, atol=atol, stepper=stepper)
-                 if np.all(np.isfinite(xt)) and float(np.max(np.abs(eq.residual(xt))))
-                 <= TRIAL_RESIDUAL_MAX else None)
+        # (which would cost 7-11 Newton steps and rarely gains): as a failed projection; the
+        # projection starts from the residual computed for that test
+        ft = eq.residual(xt) if np.all(np.isfinite(xt)) else None
+        trial = (_project(eq, xt, atol=atol, stepper=stepper, f0=ft)
+                 if ft is not None and float(np.max(np.abs(ft))) <= TRIAL_RESIDUAL_MAX
+                 else None)
         if (trial is not None and trial.success and abs(trial.x[-1]) < 1
                 and sense * (trial.x[-1] - c) > -1e-15 - slack):
             x, c = trial.x, trial.x[-1]
-            lam, g = projected_gradient(eq, x, sense, stepper.solver)
+            fx, jv = eq.residual(x), eq.jacobian_values(x)
+            lam, g = projected_gradient(eq, x, sense, stepper.solver, jac_values=jv)
             gn = float(np.linalg.norm(g))
             mu = max(mu / 3.0, 1e-8)
         else:

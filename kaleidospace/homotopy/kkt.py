@@ -322,20 +322,21 @@ def bordered_kkt(eq: KaleidocycleEquations, x: np.ndarray, lam: np.ndarray,
 
 
 def projected_gradient(eq: KaleidocycleEquations, x: np.ndarray, sense: int = 1,
-                       solver: AugmentedSolver | None = None) -> tuple[np.ndarray, np.ndarray]:
+                       solver: AugmentedSolver | None = None,
+                       jac_values: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Least-squares multipliers lam = argmin |J^T lam - sense e_c| and the projected gradient
     g = sense e_c - J^T lam (the component of sense grad c tangent to M_N; 0 at a critical
     point), from the augmented system [[I, J^T], [J, -d I]] [g; lam] = [sense e_c; 0] by the
     O(N) banded + bordered solve. ``solver``: an
     :func:`~kaleidospace.homotopy.linalg.augmented_solver` of ``eq`` to reuse (its workspaces
-    are refilled at x)."""
+    are refilled at x); ``jac_values``: the Jacobian's values at x, if already computed."""
     x = np.asarray(x, dtype=float)
     solver = solver or augmented_solver(eq)
     k, m = eq.n_unknowns, eq.n_equations
     a = np.zeros(k)
     a[k - 1] = sense
     try:
-        solver.factor(eq.jacobian_values(x))
+        solver.factor(eq.jacobian_values(x) if jac_values is None else jac_values)
         g, lam = solver.solve(a, np.zeros(m))
     except np.linalg.LinAlgError:
         # the border's Schur complement is singular where J drops rank (e.g. M_6^+ near

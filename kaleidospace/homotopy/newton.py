@@ -93,7 +93,7 @@ class NewtonResult(Result):
 def newton(residual: Callable[[np.ndarray], np.ndarray], jacobian: Callable | None,
            x0: np.ndarray, options: NewtonOptions | None = None, *,
            step: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None,
-           **step_kwargs) -> NewtonResult:
+           f0: np.ndarray | None = None, **step_kwargs) -> NewtonResult:
     """Minimum-norm Newton / Gauss-Newton from ``x0``.
 
     Parameters
@@ -108,6 +108,8 @@ def newton(residual: Callable[[np.ndarray], np.ndarray], jacobian: Callable | No
         ``min_norm_step(jacobian(x), rhs)`` (e.g. a structured solver that factors J(x) in
         its own workspaces, :class:`~kaleidospace.homotopy.linalg.AugmentedSolver`);
         ``jacobian`` is then not called.
+    f0 : ndarray (m,), optional
+        F(x0) when the caller has it already (it is then not evaluated again).
 
     Returns
     -------
@@ -115,7 +117,7 @@ def newton(residual: Callable[[np.ndarray], np.ndarray], jacobian: Callable | No
     """
     opt = options or NewtonOptions()
     x = np.array(x0, dtype=np.result_type(np.asarray(x0).dtype, float), copy=True)
-    f = np.asarray(residual(x))
+    f = np.asarray(residual(x) if f0 is None else f0)
     res = float(np.max(np.abs(f))) if f.size else 0.0
     history = [res]
     start = max(res, 1e-300)

@@ -120,7 +120,8 @@ def min_norm_stepper(eq: KaleidocycleEquations, dense: bool | None = None,
 def project(eq: KaleidocycleEquations, x0: np.ndarray,
             options: NewtonOptions | None = None, *,
             dense: bool | None = None,
-            stepper: MinNormStepper | None = None) -> ProjectionResult:
+            stepper: MinNormStepper | None = None,
+            f0: np.ndarray | None = None) -> ProjectionResult:
     """Minimum-norm Newton from ``x0`` (unknowns of ``eq``'s form) onto {F = 0}.
 
     Parameters
@@ -135,13 +136,15 @@ def project(eq: KaleidocycleEquations, x0: np.ndarray,
     stepper : MinNormStepper, optional
         A stepper of ``eq`` to reuse (its workspaces), e.g. across the projections of an
         ascent; overrides ``dense``.
+    f0 : ndarray, optional
+        F(x0) when the caller has it already (:func:`~kaleidospace.homotopy.newton.newton`).
     """
     opt = options or PROJECTION_OPTIONS
     x0 = np.asarray(x0)
     step = stepper if stepper is not None else MinNormStepper(eq, dense)
     use_dense = step.dense
     try:
-        res = newton(eq.residual, None, x0, opt, step=step)
+        res = newton(eq.residual, None, x0, opt, step=step, f0=f0)
     except (np.linalg.LinAlgError, FloatingPointError):
         return ProjectionResult(x=x0.copy(), residual=float("inf"), distance=float("nan"),
                                 iterations=0, equations=eq, status=NewtonCode.SINGULAR,
