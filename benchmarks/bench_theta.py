@@ -6,7 +6,7 @@ For N = 10, 100, 1000, 10^4, 10^5 (anti-oriented, m = 3) in one run it times
   in double precision + the N hinges + the (eq:DH) residual check): the target is N = 10^5 in
   under 5 s with O(N) growth;
 * ``extreme``: :func:`kaleidospace.homotopy.extreme.extreme_value` with one seeded random start
-  (continuation in N above N = 60), run only while its projected time (from the fitted growth
+  (continuation in N above N = 24), run only while its projected time (from the fitted growth
   of the previous N) stays inside ``--extreme-budget`` seconds;
 * ``polish``: the same KKT Newton polish started from the theta configuration (``x0``, no
   random start) -- the cost of the numerical method when it is given the answer;

@@ -69,9 +69,12 @@ __all__ = ["extreme_sequence", "warm_start", "CriticalPoint", "ExtremeResult", "
 DEGENERATE_C_TOL = 1e-6
 #: the dense second-order check (projected Hessian) is run up to this N
 SECOND_ORDER_MAX_N = 300
-#: above this N, random starts are made at CONTINUATION_BASE_N and carried up in N
-CONTINUATION_MIN_N = 60
-CONTINUATION_BASE_N = 40
+#: above this N, random starts are made at CONTINUATION_BASE_N and carried up in N (an
+#: ascent at N = 12 takes about half the steps and time of one at N = 50; on N = 25..60, both
+#: orientations, 4 seeded starts, the carried starts reach the same c*_N to 1.1e-16 with the same
+#: agreeing starts as direct ascents, 1.8x faster; before: 60 and 40)
+CONTINUATION_MIN_N = 24
+CONTINUATION_BASE_N = 12
 #: two starts "agree" when their critical values differ by less than this
 AGREEMENT_TOL = 1e-10
 #: an ascent trial step leaving M_N by more than this (max |F|) is rejected unprojected
@@ -502,7 +505,8 @@ def _failed_extreme(n: int, orientation: str, sense: int, points: list[CriticalP
 
 
 def _carry_base(n: int, orientation: str) -> int:
-    """Starting N of the continuation in N: 40 (41 when an oriented odd N must stay odd)."""
+    """Starting N of the continuation in N: CONTINUATION_BASE_N (one more when an oriented odd
+    N must stay odd)."""
     base = CONTINUATION_BASE_N
     return base + 1 if (orientation == "oriented" and n % 2 == 1 and base % 2 == 0) else base
 
