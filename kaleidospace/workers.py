@@ -115,16 +115,16 @@ def _new_pool(n_workers: int, modules: Sequence[str]):
 
 
 def _take(n_workers: int):
-    """The prestarted pool when it has ``n_workers`` workers (it is then no longer
-    prestarted), else None (a prestarted pool of another size is discarded)."""
+    """The prestarted pool when it has ``n_workers`` workers and none of them died (it is then
+    no longer prestarted), else None (a prestarted pool that is not taken is ended)."""
     global _PRESTARTED
     with _PRESTART_LOCK:
         held, _PRESTARTED = _PRESTARTED, None
     if held is None:
         return None
-    if held[0] == n_workers:
+    if held[0] == n_workers and not getattr(held[1], "_broken", False):
         return held[1]
-    _end(held[1])
+    _end(held[1])          # another size, or a worker died while it started: a new pool
     return None
 
 

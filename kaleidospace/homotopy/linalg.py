@@ -737,17 +737,20 @@ def min_norm_steps(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     gels = lapack.zgels if dtype.kind == "c" else lapack.dgels
     lwork = _lwork("gels", dtype.kind, m, k, 1)
     mn = min(m, k)
-    for i in range(kk):
-        if finite[i]:
-            bb = np.zeros((max(m, k), 1), dtype=dtype)
-            bb[:m, 0] = rhs[i]
-            lqr, x, info = gels(np.array(jac[i], dtype=dtype, order="F"), bb, lwork=lwork,
-                                overwrite_a=1, overwrite_b=1)
-            if info == 0:
-                diag = np.abs(np.diagonal(lqr)[:mn])
-                if diag.min() > QR_RANK_RATIO * diag.max():
-                    out[i] = x[:k, 0]
-                    continue
+    # one copy of the stack for all points: at[i].T is J[i] in Fortran order and rows of bb
+    # are the right-hand sides padded to max(m, k); gels factors and solves in place (the
+    # LQ / QR factor into at[i], the solution into bb[i]), so the loop is one call per point
+    at = np.array(np.swapaxes(jac, 1, 2), dtype=dtype, order="C")
+    bb = np.zeros((kk, max(m, k)), dtype=dtype)
+    bb[:, :m] = rhs
+    ok = np.zeros(kk, dtype=bool)
+    for i in np.flatnonzero(finite).tolist():
+        ok[i] = gels(at[i].T, bb[i][:, None], lwork=lwork, overwrite_a=1,
+                     overwrite_b=1)[2] == 0
+    diag = np.abs(np.diagonal(at, axis1=1, axis2=2)[:, :mn])
+    full_rank = ok & (diag.min(axis=1) > QR_RANK_RATIO * diag.max(axis=1))
+    out[full_rank] = bb[full_rank, :k]
+    for i in np.flatnonzero(~full_rank).tolist():
         try:
             out[i] = dense_min_norm(jac[i], rhs[i], method="svd")
         except np.linalg.LinAlgError:   # (non-finite input)
