@@ -92,9 +92,11 @@ def dipole_energy(cfg: Configuration, eps: float = 1.0) -> float:
     r"""Dipole energy :math:`\mathcal E_d` (Kinematic energy), hinge :math:`b_i` at
     :math:`\gamma_i`, speed ``eps``; vectorised over the N(N-1)/2 pairs."""
     cfg = _config(cfg)
-    g = _vertices(cfg, eps)
-    b = cfg.hinges
-    i, j, d = _pairs(g)
+    return _dipole(cfg.hinges, _pairs(_vertices(cfg, eps)))
+
+
+def _dipole(b: np.ndarray, pairs: tuple[np.ndarray, np.ndarray, np.ndarray]) -> float:
+    i, j, d = pairs
     r2 = np.einsum("ij,ij->i", d, d)
     if np.any(r2 == 0):
         raise InvalidInputError("two vertices of the curve coincide: the dipole energy is "
@@ -110,11 +112,17 @@ def coulomb_energy(cfg: Configuration, alpha: float = 1.0, eps: float = 1.0) -> 
     r"""Coulomb energy :math:`\mathcal E_c = 2\sum_{i<j} |\gamma_i - \gamma_j|^{-\alpha}`,
     :math:`\alpha > 0` (Kinematic energy)."""
     cfg = _config(cfg)
+    _check_alpha(alpha)
+    return _coulomb(_pairs(_vertices(cfg, eps)), alpha)
+
+
+def _check_alpha(alpha: float) -> None:
     if not (alpha > 0 and np.isfinite(alpha)):
         raise InvalidInputError(f"alpha must be a positive number, got {alpha!r}")
-    g = _vertices(cfg, eps)
-    _, _, d = _pairs(g)
-    r = np.linalg.norm(d, axis=1)
+
+
+def _coulomb(pairs: tuple[np.ndarray, np.ndarray, np.ndarray], alpha: float) -> float:
+    r = np.linalg.norm(pairs[2], axis=1)
     if np.any(r == 0):
         raise InvalidInputError("two vertices of the curve coincide: the Coulomb energy is "
                                 "undefined")
@@ -151,9 +159,11 @@ class EnergyResult(Result):
 def energies(cfg: Configuration, alpha: float = 1.0, eps: float = 1.0) -> EnergyResult:
     """The five energies of the Kinematic energy section (and E_e + E_t) of ``cfg``."""
     cfg = _config(cfg)
+    _check_alpha(alpha)
     ee, et = elastic_energy(cfg), twisting_energy(cfg)
-    return EnergyResult(cfg.n, cfg.orientation, ee, et, ee + et, dipole_energy(cfg, eps),
-                        coulomb_energy(cfg, alpha, eps), average_hinge_magnitude(cfg),
+    pairs = _pairs(_vertices(cfg, eps))     # the curve and its pairs once, for both energies
+    return EnergyResult(cfg.n, cfg.orientation, ee, et, ee + et, _dipole(cfg.hinges, pairs),
+                        _coulomb(pairs, alpha), average_hinge_magnitude(cfg),
                         float(alpha), float(eps), cfg.max_residual, status=Status.SUCCESS)
 
 

@@ -410,6 +410,10 @@ def fibre_dimension_table(ns: Iterable[int], c_grid: int | Sequence[float] = 21,
                 labelled += _critical_rows(n, o, crit.get(f"{n}:{o}", []), base,
                                            [float(it.c) for it, _ in labelled
                                             if it.n == n and it.orientation == o])
+        # the largest N first, so that the last rows the workers run are short ones (a row's
+        # cost grows with N; its seed comes from its identity, so the order changes nothing
+        # else; the rows are sorted below)
+        labelled.sort(key=lambda pair: -int(pair[0].n))
         sw = run_sweep([it for it, _ in labelled], desc="fibres", unit="row", **common)
     rows = [summarise_row(it.n, it.orientation, float(it.c), lab, read_fibre_row(r),
                           sw.errors.get(i))
