@@ -19,7 +19,6 @@ import click
 from ..analysis.store import ResultStore
 from ..analysis.tables import MAX_C_GRID, MAX_ITEMS, check_table_size, fibre_dimension_table
 from ..analysis.verify import check_verify_size, verify
-from ..certify.report import certify_report
 from ..errors import InvalidInputError
 from ..fileio import prepare_output_dir
 from ..viz.report import write_table, write_verification_report
@@ -153,7 +152,10 @@ def verify_command(n_range: str, out: str, quick: bool, small_n_starts: int, cer
         rep = verify(ns, seed=seed, workers=workers, scheduler=scheduler, store=store,
                      progress=progress, quick=quick, small_n_starts=small_n_starts,
                      max_items=max_items)
-    cert = certify_report(rep, digits=certify_digits, seed=seed) if certify else None
+    cert = None
+    if certify:
+        from ..certify.report import certify_report  # python-flint: only with --certify
+        cert = certify_report(rep, digits=certify_digits, seed=seed)
     paths = write_verification_report(rep, folder, cert)
     computed = int(rep.params.get("items_computed", 0))
     summary = {"summary": rep.summary, "status": rep.status, "files": paths,

@@ -19,16 +19,18 @@ import csv
 import io
 import json
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import matplotlib.pyplot as plt
 
 from ..analysis.tables import DIMENSION_KINDS, FibreTable, TableRow
 from ..analysis.verify import CLAIMS, TOLERANCES, VerdictCode, VerificationReport
-from ..certify.report import CertifiedReport
 from ..fileio import atomic_write, prepare_output_dir
 from ..results import dumps, to_jsonable
 from .render import save_figure
+
+if TYPE_CHECKING:     # the certifier (python-flint) is imported only by `verify --certify`
+    from ..certify.report import CertifiedReport
 
 __all__ = ["TABLE_CSV_FIELDS", "write_table", "table_markdown", "plot_table",
            "write_verification_report", "verification_markdown", "verification_figures"]
