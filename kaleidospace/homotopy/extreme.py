@@ -177,10 +177,7 @@ def _project(eq: KaleidocycleEquations, x: np.ndarray, atol: float = 1e-13,
              stepper: MinNormStepper | None = None, f0: np.ndarray | None = None):
     """Minimum-norm Newton onto {F = 0} (25 iterations); ``stepper`` reuses workspaces,
     ``f0`` is F(x) when known."""
-    opt = NewtonOptions(atol=atol, max_iters=25)
-    if stepper is None:
-        return project(eq, x, opt, f0=f0)
-    return project(eq, x, opt, stepper=stepper, f0=f0)
+    return project(eq, x, NewtonOptions(atol=atol, max_iters=25), stepper=stepper, f0=f0)
 
 
 def random_start(eq: KaleidocycleEquations, rng: np.random.Generator) -> np.ndarray | None:

@@ -462,40 +462,27 @@ def _projected_hessians(eq: KaleidocycleEquations, xs: np.ndarray, lams: np.ndar
     rows, cols = hessian_pattern(eq)
     hvs = np.array([-hessian_values(eq, lam) for lam in lams])
     k = eq.n_unknowns
-    dims = {b.shape[1] for b, _ in bases}
-    if len(dims) == 1 and dims != {0} and k <= DENSE_HESSIAN_MAX:
-        # one kernel dimension (the generic case): H dense (the basis is dense anyway; a
-        # sparse H built per call was 0.7 ms of a 3 ms check at N = 50), one scatter, and
-        # stacked products and eigenproblems
-        basis = np.stack([b for b, _ in bases])
-        h = np.zeros((len(bases), k, k))
-        h[:, rows, cols] = hvs
-        proj = np.swapaxes(basis, 1, 2) @ (h @ basis)
+    spectra: list[tuple[np.ndarray, np.ndarray]] = [(np.zeros(0), np.zeros((k, 0)))] * len(bases)
+    for d in {b.shape[1] for b, _ in bases} - {0}:
+        idx = [i for i, (b, _) in enumerate(bases) if b.shape[1] == d]
+        basis = np.stack([bases[i][0] for i in idx])
+        if k <= DENSE_HESSIAN_MAX:
+            # H dense (the basis is dense anyway; a sparse H built per call was 0.7 ms of a
+            # 3 ms check at N = 50): one scatter, stacked products, for the points of one
+            # kernel dimension (all of them, at the points of M_N)
+            h = np.zeros((len(idx), k, k))
+            h[:, rows, cols] = hvs[idx]
+            hz = h @ basis
+        else:
+            hz = np.stack([sp.csr_matrix((hvs[i], (rows, cols)), shape=(k, k)) @ bases[i][0]
+                           for i in idx])
+        proj = np.swapaxes(basis, 1, 2) @ hz
         mu, vecs = np.linalg.eigh(0.5 * (proj + np.swapaxes(proj, 1, 2)))
         vecs = basis @ vecs
-        spectra = [(mu[i, ::-1], vecs[i, :, ::-1]) for i in range(len(bases))]
-    else:
-        spectra = [_one_projected(basis, hv, rows, cols, k)
-                   for (basis, _), hv in zip(bases, hvs, strict=True)]
+        for j, i in enumerate(idx):
+            spectra[i] = (mu[j, ::-1], vecs[j, :, ::-1])
     out = []
     for (basis, ev_j), hv, (mu, vecs) in zip(bases, hvs, spectra, strict=True):
         scale = max(float(np.max(np.abs(hv))) if hv.size else 0.0, 1e-300)
         out.append(ProjectedHessian(mu, vecs, basis, inertia(mu, scale, rtol), ev_j, sense))
     return out
-
-
-def _one_projected(basis: np.ndarray, hv: np.ndarray, rows: np.ndarray, cols: np.ndarray,
-                   k: int) -> tuple[np.ndarray, np.ndarray]:
-    """(eigenvalues descending, directions) of basis^T H basis at one point (H dense up to
-    DENSE_HESSIAN_MAX unknowns, sparse beyond)."""
-    if not basis.shape[1]:
-        return np.zeros(0), np.zeros((k, 0))
-    if k <= DENSE_HESSIAN_MAX:
-        h = np.zeros((k, k))
-        h[rows, cols] = hv
-        hz = h @ basis
-    else:
-        hz = sp.csr_matrix((hv, (rows, cols)), shape=(k, k)) @ basis
-    proj = basis.T @ hz
-    mu, vecs = np.linalg.eigh(0.5 * (proj + proj.T))
-    return mu[::-1], basis @ vecs[:, ::-1]

@@ -113,6 +113,14 @@ def _cofactors(x: np.ndarray) -> np.ndarray:
     return a[:, p] * b[:, q] - a[:, q] * b[:, p]
 
 
+def _newton_terms(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(cofactors C, det X, ||X||_F^2, ||C||_F^2) of a stack (3, 3, M): what one scaled Newton
+    step of :func:`polar_factors` needs (X^{-T} = C / det X, ||X^{-1}||_F = ||C||_F / |det|)."""
+    c = _cofactors(x)
+    return (c, np.einsum("jk,jk->k", x[0], c[0]), np.einsum("ijk,ijk->k", x, x),
+            np.einsum("ijk,ijk->k", c, c))
+
+
 def polar_factors(m) -> tuple[np.ndarray, np.ndarray]:
     """Orthogonal polar factors of a stack of 3 x 3 matrices (M, 3, 3): Q[k] in O(3) nearest to
     m[k] (Q = U V^T for m = U S V^T); returns (Q, det Q). Scaled Newton iteration for the
@@ -131,10 +139,7 @@ def polar_factors(m) -> tuple[np.ndarray, np.ndarray]:
     good = np.zeros(m.shape[0], dtype=bool)
     if m.shape[0] >= POLAR_MIN_STACK:
         x = np.moveaxis(m, 0, -1)                           # (3, 3, M)
-        c = _cofactors(x)
-        det = np.einsum("jk,jk->k", x[0], c[0])
-        nx = np.einsum("ijk,ijk->k", x, x)
-        nc = np.einsum("ijk,ijk->k", c, c)
+        c, det, nx, nc = _newton_terms(x)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             cond = np.sqrt(nx * nc) / np.abs(det)          # ||X||_F ||X^-1||_F
         good = np.isfinite(cond) & (cond <= POLAR_MAX_COND)
@@ -146,10 +151,7 @@ def polar_factors(m) -> tuple[np.ndarray, np.ndarray]:
             x = new
             if change < 1e-9:   # quadratic convergence: the last iterate is at round-off
                 break
-            c = _cofactors(x)
-            det = np.einsum("jk,jk->k", x[0], c[0])
-            nx = np.einsum("ijk,ijk->k", x, x)
-            nc = np.einsum("ijk,ijk->k", c, c)
+            c, det, nx, nc = _newton_terms(x)
         else:
             good[:] = False
         if good.any():
