@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from kaleidospace.analysis.flows import (
+    FlowField,
     SingularDeformationError,
     compare_flows,
     deformation_w,
@@ -18,6 +19,7 @@ from kaleidospace.analysis.flows import (
     flow_velocity,
     integrate_flow,
     is_singular,
+    kappa_rate,
     orbit_period,
     orbit_vs_trace,
     w_system_matrix,
@@ -214,6 +216,20 @@ def test_bad_equation() -> None:
         integrate_flow(cfg, "kdv")
     with pytest.raises(InvalidInputError):
         integrate_flow(cfg, "sine-gordon", t_final=-1.0)
+
+
+@pytest.mark.parametrize("rho", [0, 0.0, -1.0, float("nan"), float("inf"), "1", True])
+def test_rho_must_be_a_positive_number(rho) -> None:
+    # the flows divide by rho and the paper takes rho > 0: every entry point refuses the rest
+    # (rho = 0 raised ZeroDivisionError from flow_velocity before)
+    cfg = _fibre_point(7, "anti", 0.0, 4)
+    calls = [lambda: flow_velocity(cfg, rho=rho), lambda: integrate_flow(cfg, rho=rho),
+             lambda: orbit_period(cfg, rho=rho),
+             lambda: kappa_rate(np.zeros(7), "anti", "mkdv", 1.0, rho=rho),
+             lambda: FlowField(cfg, 0.0, "mkdv", rho, 1.0, "auto")]
+    for call in calls:
+        with pytest.raises(InvalidInputError, match="rho"):
+            call()
 
 
 def test_cli_flow_json(capsys) -> None:

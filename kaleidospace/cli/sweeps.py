@@ -12,6 +12,8 @@ and one line saying how many items failed and which file holds the details.
 
 from __future__ import annotations
 
+import importlib
+import threading
 from pathlib import Path
 
 import click
@@ -21,7 +23,6 @@ from ..analysis.tables import MAX_C_GRID, MAX_ITEMS, check_table_size, fibre_dim
 from ..analysis.verify import check_verify_size, verify
 from ..errors import InvalidInputError
 from ..fileio import prepare_output_dir
-from ..viz.report import write_table, write_verification_report
 from .common import SEED, Count, SchedulerAddress, emit, fail, parse_n_range
 
 _SCHEDULER = click.option("--scheduler", type=SchedulerAddress(), default=None, metavar="ADDRESS",
@@ -57,6 +58,28 @@ def _prepare(out: str, store_path: str | None) -> tuple[Path, ResultStore]:
         if not path.exists():
             prepare_output_dir(path.parent if str(path.parent) else ".", name="--store")
     return folder, ResultStore(path)
+
+
+#: the report writers' module (matplotlib and the figures: about 1 s to import), imported in
+#: a background thread while the sweep runs (the main process only waits for its workers then)
+#: instead of before it
+REPORT_MODULE = "kaleidospace.viz.report"
+
+
+def _import_in_background(name: str) -> threading.Thread:
+    """Start importing module ``name`` in a daemon thread; join it before using the module (an
+    import error is then raised by the import in the calling thread)."""
+    thread = threading.Thread(target=_try_import, args=(name,), daemon=True,
+                              name=f"import {name}")
+    thread.start()
+    return thread
+
+
+def _try_import(name: str) -> None:
+    try:
+        importlib.import_module(name)
+    except Exception:   # noqa: BLE001 -- raised again by the caller's own import
+        pass
 
 
 def _per_second(count: int, seconds: float) -> float:
@@ -100,6 +123,7 @@ def table_command(n_range: str, c_grid: int, orientation: str, starts: int, samp
     if progress and not as_json:
         click.echo(f"kaleidospace: table: up to {size} items, store {store.path} "
                    f"({len(store)} stored results)", err=True)
+    report = _import_in_background(REPORT_MODULE)
     with store:
         table = fibre_dimension_table(ns, c_grid=c_grid, orientations=orients, seed=seed,
                                       starts=starts, samples=samples,
@@ -107,6 +131,9 @@ def table_command(n_range: str, c_grid: int, orientation: str, starts: int, samp
                                       critical_starts=critical_starts, workers=workers,
                                       scheduler=scheduler, store=store, progress=progress,
                                       max_items=max_items)
+    report.join()
+    from ..viz.report import write_table
+
     paths = write_table(table, folder)
     nonempty = sum(bool(r.nonempty) for r in table.rows)
     rate = _per_second(len(table.rows), table.elapsed)
@@ -148,6 +175,7 @@ def verify_command(n_range: str, out: str, quick: bool, small_n_starts: int, cer
     if progress and not as_json:
         click.echo(f"kaleidospace: verify: N = {ns[0]}..{ns[-1]}, store {store.path} "
                    f"({len(store)} stored results)", err=True)
+    report = _import_in_background(REPORT_MODULE)
     with store:
         rep = verify(ns, seed=seed, workers=workers, scheduler=scheduler, store=store,
                      progress=progress, quick=quick, small_n_starts=small_n_starts,
@@ -156,6 +184,9 @@ def verify_command(n_range: str, out: str, quick: bool, small_n_starts: int, cer
     if certify:
         from ..certify.report import certify_report  # python-flint: only with --certify
         cert = certify_report(rep, digits=certify_digits, seed=seed)
+    report.join()
+    from ..viz.report import write_verification_report
+
     paths = write_verification_report(rep, folder, cert)
     computed = int(rep.params.get("items_computed", 0))
     summary = {"summary": rep.summary, "status": rep.status, "files": paths,

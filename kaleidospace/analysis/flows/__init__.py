@@ -35,6 +35,7 @@ from .integrator import (
     WSystem,
     check_equation,
     check_flow_tolerances,
+    check_rho,
     default_equation,
     deformation_w,
     dense_trajectory,
@@ -64,5 +65,5 @@ __all__ = [
     "closest_return", "orbit_period", "flow_orbit", "distance_to_orbit", "distances_to_orbit",
     "OrbitComparison",
     "FibreTangentComparison", "TraceComparison", "compare_flows", "fibre_tangent_comparison",
-    "orbit_vs_trace", "check_flow_tolerances", "RTOL_RANGE", "ATOL_RANGE", "WSystem",
+    "orbit_vs_trace", "check_flow_tolerances", "check_rho", "RTOL_RANGE", "ATOL_RANGE", "WSystem",
 ]

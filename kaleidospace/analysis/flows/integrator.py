@@ -60,7 +60,6 @@ from ...moduli.validation import (
     check_orientation,
     check_positive_float,
     check_positive_int,
-    check_real,
     check_tolerance,
 )
 from ...numerics.hinges import dot_products, normalise_rows
@@ -73,6 +72,7 @@ from .wsystem import (
     SingularDeformationError,
     WSystem,
     check_equation,
+    check_rho,
     deformation_w,
     is_singular,
     kappa_rate,
@@ -83,8 +83,8 @@ __all__ = [
     "EQUATIONS", "SOLVABILITY_TOL", "SingularDeformationError", "DeformationW", "FlowVelocity",
     "FlowResult", "FlowField", "check_equation", "default_equation", "is_singular",
     "w_system_matrix", "deformation_w", "kappa_rate", "flow_velocity", "flow_configuration",
-    "integrate_flow", "dense_trajectory", "check_flow_tolerances", "RTOL_RANGE", "ATOL_RANGE",
-    "MAX_SAMPLES", "WSystem",
+    "check_rho", "integrate_flow", "dense_trajectory", "check_flow_tolerances", "RTOL_RANGE",
+    "ATOL_RANGE", "MAX_SAMPLES", "WSystem",
 ]
 
 #: accepted rtol of solve_ivp: below 100 machine epsilons solve_ivp silently raises it, above
@@ -161,6 +161,7 @@ def flow_configuration(configuration: object) -> tuple[Configuration, float]:
 def flow_velocity(configuration: Configuration, equation: str | None = None, rho: float = 1.0,
                   eps: float = 1.0, singular: str = "auto") -> FlowVelocity:
     """The flow's velocities at a configuration (constant torsion nu = arccos c)."""
+    rho, eps = check_rho(rho), check_positive_float(eps, "eps")
     cfg, c = flow_configuration(configuration)
     eqn = default_equation(cfg.orientation) if equation is None else check_equation(equation)
     nu = math.acos(max(-1.0, min(1.0, c)))
@@ -194,15 +195,16 @@ class FlowField:
         self.c = float(c)
         self.nu = math.acos(max(-1.0, min(1.0, self.c)))
         self.sin_nu = math.sin(self.nu)
-        self.rho, self.eps, self.singular = rho, eps, singular
+        self.rho, self.eps = check_rho(rho), check_positive_float(eps, "eps")
+        self.singular = singular
         self.nfev = 0
         self._frame = HingeFrameKernel(self.n, self.s)
         self._w = WSystem(self.n, self.s, self.eqn, singular, RHS_SOLVABILITY_TOL)
         mkdv = self.eqn == "mkdv"
         # (def:deformation_curve) and (prop1 / prop2): the mKdV hinge velocity is the negative
         # of the sine-Gordon expression sin w T - cos w N
-        self._curve_coef = eps / rho
-        self._hinge_coef = (-1.0 if mkdv else 1.0) * (self.sin_nu / rho)
+        self._curve_coef = self.eps / self.rho
+        self._hinge_coef = (-1.0 if mkdv else 1.0) * (self.sin_nu / self.rho)
         # padded (3, N + 1) work arrays of the kernel's layout: w per component row, cos w,
         # sin w, two products (the padding column stays finite)
         self._w3, self._cos, self._sin, self._prod1, self._prod2 = np.zeros((5, 3, self.n + 1))
@@ -257,7 +259,7 @@ def dense_trajectory(configuration: Configuration, equation: str, t_final: float
     (segment length 1; ``solve_ivp`` DOP853 with dense output)."""
     rtol, atol = check_flow_tolerances(rtol, atol)
     t_final = check_positive_float(t_final, "t_final")
-    rho = check_real(rho, "rho")
+    rho = check_rho(rho)
     cfg, c = flow_configuration(configuration)
     rhs = FlowField(cfg, c, check_equation(equation), rho, 1.0, singular)
     sol = solve_ivp(rhs, (0.0, t_final), FlowField.initial_state(cfg, 1.0), method="DOP853",
@@ -393,7 +395,7 @@ def integrate_flow(configuration: Configuration, equation: str | None = None,
     t_final = check_positive_float(t_final, "t_final")
     n_samples = check_positive_int(n_samples, "n_samples", 2, MAX_SAMPLES)
     kappa_checks = check_positive_int(kappa_checks, "kappa_checks", 0)
-    rho, eps = check_real(rho, "rho"), check_positive_float(eps, "eps")
+    rho, eps = check_rho(rho), check_positive_float(eps, "eps")
     cfg, c = flow_configuration(configuration)
     eqn = default_equation(cfg.orientation) if equation is None else check_equation(equation)
     rhs = FlowField(cfg, c, eqn, rho, eps, singular)

@@ -30,7 +30,7 @@ from scipy.integrate import solve_ivp
 
 from ...errors import InvalidInputError
 from ...moduli.configuration import Configuration
-from ...moduli.validation import check_positive_float, check_positive_int, check_real
+from ...moduli.validation import check_positive_float, check_positive_int
 from ...numerics.alignment import align, distance_mod_o3, distances_mod_o3
 from ...results import Result, Status
 from .integrator import (
@@ -39,6 +39,7 @@ from .integrator import (
     FlowResult,
     check_equation,
     check_flow_tolerances,
+    check_rho,
     default_equation,
     dense_trajectory,
     flow_configuration,
@@ -161,7 +162,7 @@ def orbit_period(configuration: Configuration, equation: str | None = None,
     period (shift 0) is found.
     """
     rtol, atol = check_flow_tolerances(rtol, atol)
-    rho = check_real(rho, "rho")
+    rho = check_rho(rho)
     if t_max is not None:
         t_max = check_positive_float(t_max, "t_max")
     return_tol = check_positive_float(return_tol, "return_tol")

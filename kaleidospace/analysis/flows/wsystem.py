@@ -48,13 +48,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...errors import InvalidInputError
-from ...moduli.validation import check_orientation, orientation_sign
+from ...moduli.validation import check_orientation, check_positive_float, orientation_sign
 from ...numerics.hinges import predecessors
 from ...results import Result, Status
 
 __all__ = ["EQUATIONS", "SOLVABILITY_TOL", "SingularDeformationError", "DeformationW",
            "WSystem", "check_equation", "is_singular", "w_system_matrix", "deformation_w",
-           "kappa_rate"]
+           "kappa_rate", "check_rho"]
 
 EQUATIONS = ("mkdv", "sine-gordon")
 _ALIASES = {"mkdv": "mkdv", "m-kdv": "mkdv", "sine-gordon": "sine-gordon", "sg": "sine-gordon",
@@ -298,11 +298,18 @@ def _singular_w(kappa: np.ndarray, ws: WSystem, p: np.ndarray) -> DeformationW:
                         status=Status.SUCCESS, method=f"singular system, gauge {gauge}")
 
 
+def check_rho(rho: object) -> float:
+    r"""The flows' constant :math:`\rho`: a finite real number > 0 (the paper's
+    :math:`\rho > 0`; it divides both velocities and scales the default times)."""
+    return check_positive_float(rho, "rho")
+
+
 def kappa_rate(w: np.ndarray, orientation: str | int, equation: str, nu: float,
                rho: float = 1.0) -> np.ndarray:
     r""":math:`\dot\kappa_n`, n = 0..N-1, from (eq:sine-Gordon_kappa2) (mKdV) or
     (eq:sine-Gordon_kappa) (sine-Gordon), with :math:`w_{-1} = s\, w_{N-1}`."""
     s = orientation_sign(check_orientation(orientation))
+    rho = check_rho(rho)
     w = np.asarray(w, dtype=float)
     w_prev = predecessors(w, s)
     if check_equation(equation) == "mkdv":
