@@ -11,12 +11,15 @@ from .errors import (
                      InvalidInputError,
                      KaleidospaceError,
 )
-from .moduli import Configuration, KaleidocycleEquations
-from .numerics.lazy import lazy_attributes
+from .lazy import lazy_attributes
 
-# the symbolic system (sympy) is imported on first use
-__getattr__, __dir__ = lazy_attributes(__name__, {"KaleidocycleSystem": ".moduli.system"},
-                                       globals())
+# imported on first use: the command line's start (and its worker pool) does not wait for numpy
+# and scipy, and the symbolic system (sympy) is imported only when asked for
+__getattr__, __dir__ = lazy_attributes(__name__, {
+    "Configuration": ".moduli", "KaleidocycleEquations": ".moduli",
+    "KaleidocycleSystem": ".moduli.system",
+    **{sub: f".{sub}" for sub in ("moduli", "numerics", "homotopy", "analysis", "certify",
+                                  "viz", "cli", "results", "fileio", "workers")}}, globals())
 
 __version__ = "0.1.0"
 

@@ -1,6 +1,6 @@
 """The architecture rules of ARCHITECTURE.md, checked on the source tree.
 
-1. Layers only point down: numerics (with errors, results, fileio, workers) <- moduli
+1. Layers only point down: numerics (with errors, results, fileio, workers, lazy) <- moduli
    <- homotopy <- analysis <- certify <- viz <- cli. A module may import its own layer and the
    layers below it.
 2. No private name (``_x``) is imported from another module of the package.
@@ -25,7 +25,8 @@ from kaleidospace.results import Result
 ROOT = pathlib.Path(kaleidospace.__file__).parent
 
 #: rank of each layer; a module may import modules of equal or lower rank
-LAYERS = {"errors": 0, "results": 0, "fileio": 0, "workers": 0, "numerics": 0, "moduli": 1,
+LAYERS = {"errors": 0, "results": 0, "fileio": 0, "workers": 0, "lazy": 0, "numerics": 0,
+          "moduli": 1,
           "homotopy": 2, "analysis": 3, "certify": 4, "viz": 5, "cli": 6}
 #: the package facade and the ``python -m`` entry point sit above everything
 FACADES = {"__init__", "__main__"}

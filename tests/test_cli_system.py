@@ -147,3 +147,40 @@ def test_command_table_names_every_command_once() -> None:
     missing = set(cli_pkg.COMMAND_MODULES) - set(found)
     assert all(importlib.util.find_spec(f"kaleidospace.cli.{cli_pkg.COMMAND_MODULES[m]}")
                is None for m in missing), missing
+
+
+def test_help_lists_every_command_with_its_own_short_help() -> None:
+    """``kaleidospace --help`` lists the commands from COMMAND_SUMMARIES without importing them;
+    each summary is the command's own short help (the first sentence of its help), shortened
+    to the width exactly as click shortens it."""
+    import click
+
+    import kaleidospace.cli as cli_pkg
+
+    ctx = click.Context(cli_pkg.cli)
+    assert set(cli_pkg.COMMAND_SUMMARIES) == set(cli_pkg.COMMAND_MODULES)
+    for name in cli_pkg.COMMAND_MODULES:
+        command = cli_pkg.cli.get_command(ctx, name)
+        assert cli_pkg.COMMAND_SUMMARIES[name] == command.get_short_help_str(10**6), name
+        for limit in range(0, 130):
+            assert (cli_pkg.short_help(cli_pkg.COMMAND_SUMMARIES[name], limit)
+                    == command.get_short_help_str(limit)), (name, limit)
+    # the whole help page equals click's own rendering of the imported commands
+    eager = click.Group("kaleidospace", commands=[cli_pkg.cli.get_command(ctx, name)
+                                                  for name in cli_pkg.COMMAND_MODULES])
+    for width in (60, 80, 120):
+        lazy_f, eager_f = click.HelpFormatter(width=width), click.HelpFormatter(width=width)
+        cli_pkg.cli.format_commands(ctx, lazy_f)
+        eager.format_commands(click.Context(eager), eager_f)
+        assert lazy_f.getvalue() == eager_f.getvalue()
+
+
+def test_help_imports_no_command_module() -> None:
+    code = ("import sys\nfrom kaleidospace.cli import main\n"
+            "try:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
+            "print(sorted(m for m in ('numpy', 'scipy', 'kaleidospace.cli.sweeps', "
+            "'kaleidospace.moduli') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120, check=True)
+    assert "Commands:" in out.stdout and "verify" in out.stdout
+    assert out.stdout.strip().splitlines()[-1] == "[]"

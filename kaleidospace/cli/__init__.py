@@ -13,8 +13,10 @@ with code 1 and one line.
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import os
 import sys
+import textwrap
 
 import click
 
@@ -32,6 +34,49 @@ COMMAND_MODULES = {
     "net": "viz", "render": "viz", "stl": "viz", "system": "system", "table": "sweeps",
     "theta": "theta", "topology": "topology", "verify": "sweeps", "view": "view",
     "witness": "witness",
+}
+
+#: each command's short help (the first sentence of its help, as click shows it), so that
+#: ``kaleidospace --help`` lists the commands without importing their modules (about 4 s);
+#: a test holds these to the commands' own help
+COMMAND_SUMMARIES = {
+    "animate": "Animate the turning-over motion of an N-Kaleidocycle over one period.",
+    "certify": ("Certificates: rigorous ball arithmetic (python-flint / Arb) turning evidence into "
+                "proofs; each writes a file for ``kaleidospace check``."),
+    "check": ("Re-verify a certificate written by ``kaleidospace certify`` (ball arithmetic only, "
+              "no float solver)."),
+    "circle": "Circle test of conjecture 1 on the extreme fibre of the N-Kaleidocycle.",
+    "critical": "Critical circles of c on M_N: value, Morse-Bott inertia, Tt, knot type, starts.",
+    "extreme": ("Extreme torsion cosine of N-Kaleidocycles: max c on M_N^- (anti) or min on M_N^+ "
+                "(oriented, odd N), with residual, agreeing starts and method."),
+    "fibre": ("Sample real points of the fibre pi_c^-1(C) of M_N and report, for each, the "
+              "Zariski, complex local and real local dimension (modulo O(3)) with the "
+              "singular-value gap."),
+    "flow": ("Integrate the flow from the extreme N-Kaleidocycle (c = c*_N on M_N^- or -c*_N on "
+             "M_N^+, odd N; or from the configuration of --from FILE) and report its period, the "
+             "drift of the invariants and the return distance modulo O(3)."),
+    "images": "Images pi_c(M_N^+) and pi_c(M_N^-) as intervals, compared with the paper.",
+    "inspect": ("Report on a configuration file: residuals, criticality and inertia, dimensions, "
+                "twisting number, knot type, energies (JSON, catalogue JSON, CSV/text or .npy)."),
+    "limit": ("Limit of N arccos(c*_N): Richardson extrapolation in 1/N^2, 1/N^4, ... of the "
+              "numerical extremes, or the closed expression of the theta construction's continuum "
+              "limit."),
+    "linkage": "Counts and mobility of the hinged network / pin-joint linkage in FILE (JSON).",
+    "net": "Printable development plan (paper net) of the extreme N-Kaleidocycle.",
+    "render": "Draw a Kaleidocycle with N links (default: the extreme one).",
+    "stl": ("Binary STL of the N links as closed tetrahedral shells (default: extreme "
+            "Kaleidocycle)."),
+    "system": "Print the system (eq:DH) for N hinges.",
+    "table": ("Fibre-dimension table: nonempty? and the three local dimensions, per (N, "
+              "orientation, c)."),
+    "theta": ("Explicit N-Kaleidocycle from Jacobi theta functions (Kaji-Kajiwara-Shigetomi): c, N "
+              "arccos(c), the parameters (v, r, y), the closing and (eq:DH) residuals."),
+    "topology": ("Twisting number (two routes), writhe and twist of the extreme N-Kaleidocycle (or "
+                 "of the configuration of --from FILE)."),
+    "verify": "Check every numerical claim of sec:final (and its Conjecture) for a range of N.",
+    "view": "Interactive offline 3D view of a Kaleidocycle and its motion (one HTML page).",
+    "witness": ("Irreducible components of the fibre pi_c^{-1}(c) of (eq:DH) (or of M_N with --c "
+                "free): dimension, degree, trace test, real points, modulo SO(3) and O(3)."),
 }
 
 
@@ -87,6 +132,19 @@ class _LazyGroup(click.Group):
     def list_commands(self, ctx: click.Context) -> list[str]:
         return sorted(name for name in COMMAND_MODULES if self._find(name) is not None)
 
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        """The command list of ``--help`` from :data:`COMMAND_SUMMARIES`, laid out as click
+        lays it out (the first sentence, shortened to the width), without importing the
+        commands; the commands whose module is not installed are left out."""
+        names = sorted(name for name in COMMAND_MODULES
+                       if importlib.util.find_spec(f"{__name__}.{COMMAND_MODULES[name]}"))
+        if not names:
+            return
+        limit = formatter.width - 6 - max(len(name) for name in names)
+        with formatter.section("Commands"):
+            formatter.write_dl([(name, short_help(COMMAND_SUMMARIES[name], limit))
+                                for name in names])
+
     def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
         return self._find(cmd_name)
 
@@ -107,6 +165,16 @@ class _LazyGroup(click.Group):
 @click.version_option(__version__, prog_name="kaleidospace")
 def cli() -> None:
     """Configuration spaces of Kaleidocycles: systems, extreme values, fibres, flows."""
+
+
+def short_help(text: str, limit: int) -> str:
+    """``text`` (one sentence) shortened to ``limit`` characters as click shortens a command's
+    short help in a command list (whole words, then "...")."""
+    if len(text) <= limit:
+        return text
+    if limit < 3:
+        return "..."
+    return textwrap.shorten(text, limit, placeholder="...", break_on_hyphens=False)
 
 
 def _one_line(text: str) -> str:

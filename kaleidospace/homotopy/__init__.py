@@ -8,7 +8,7 @@ One concept per module (after HomotopyContinuation.jl): :mod:`.newton` (correcto
 :mod:`.extreme`, :mod:`.images`, :mod:`.mobility` (general linkages).
 """
 
-from ..numerics.lazy import lazy_attributes
+from ..lazy import lazy_attributes
 from .dimension import (
                         complex_local_dimension,
                         local_dimensions,

@@ -1,6 +1,6 @@
 """What the space is: the system (eq:DH), its evaluators, configurations, gauge and exports."""
 
-from ..numerics.lazy import lazy_attributes
+from ..lazy import lazy_attributes
 from .configuration import Configuration
 from .curve import darboux_curve
 from .degeneracy import Degeneracy, degeneracy
