@@ -35,7 +35,7 @@ from typing import Any
 
 __all__ = ["THREAD_ENV", "DEFAULT_WORKERS", "PARENT_WATCH_INTERVAL", "limit_threads",
            "watch_parent", "worker_init", "spawn_pool", "prestart_pool", "prestarted",
-           "discard_prestarted"]
+           "discard_prestarted", "pool_size"]
 
 #: environment variables set to "1" in every worker before numpy is imported there
 THREAD_ENV = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
@@ -49,6 +49,12 @@ _THREADS_LIMITED = False
 #: (number of workers, pool) started by prestart_pool and not yet taken over, or None
 _PRESTARTED: tuple[int, Any] | None = None
 _PRESTART_LOCK = threading.Lock()
+
+
+def pool_size(workers: int) -> int:
+    """The spawned workers of a local sweep on ``workers`` processes: ``workers - 1``, since the
+    calling process computes items too (it would otherwise only wait for the pool)."""
+    return max(int(workers) - 1, 0)
 
 
 def limit_threads() -> None:
@@ -149,10 +155,10 @@ def spawn_pool(n_workers: int, modules: Sequence[str] = ()) -> Iterator[Any]:
 def prestart_pool(n_workers: int, modules: Sequence[str] = ()) -> None:
     """Start a pool of ``n_workers`` workers now (they import ``modules`` right away) for the
     next :func:`spawn_pool` of that size to take over; one already prestarted is discarded.
-    Nothing is started for fewer than two workers (a sweep on one worker runs inline)."""
+    Nothing is started for ``n_workers < 1``."""
     global _PRESTARTED
     discard_prestarted()
-    if n_workers < 2:
+    if n_workers < 1:
         return
     with _thread_env():
         pool = _new_pool(n_workers, modules)

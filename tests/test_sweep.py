@@ -82,16 +82,21 @@ def test_prestarted_pool_is_taken_over_and_gives_the_same_results():
         pool = workers.prestarted()
         with workers.spawn_pool(2) as taken:          # the sweep's pool is the prestarted one
             assert taken is pool and workers.prestarted() is None
-        workers.prestart_pool(2)
-        # a sweep on the pool it takes over gives the inline results
+        # a sweep on 2 processes is this one and a pool of 1 worker: it takes over that pool,
+        # and gives the inline results
+        workers.prestart_pool(workers.pool_size(2))
+        assert workers.pool_size(2) == 1
+        pool = workers.prestarted()
         assert run_sweep(_items(4), seed=5, workers=2, progress=False).results == inline.results
         assert workers.prestarted() is None
+        with pytest.raises(RuntimeError):             # taken over by the sweep, and shut down
+            pool.submit(abs, -1)
         workers.prestart_pool(3)                      # a pool of another size is not used
         other = workers.prestarted()
         with workers.spawn_pool(2) as fresh:
             assert fresh is not other and fresh.submit(abs, -2).result() == 2
         assert workers.prestarted() is None
-        workers.prestart_pool(1)                      # one worker: nothing is started
+        workers.prestart_pool(0)                      # no worker: nothing is started
         assert workers.prestarted() is None
     finally:
         workers.discard_prestarted()
@@ -112,3 +117,25 @@ def test_prestart_reads_the_pool_size_off_the_arguments():
                  ["--scheduler=tcp://h:1"], ["--workers", "many"], ["--workers"],
                  ["--workers", str(cores + 1)], ["--workers", "1000000"]):
         assert prestart_workers(args) is None, args
+
+
+def test_stored_text_is_the_workers_canonical_json(tmp_path):
+    # the sweep stores the canonical JSON text a worker returns without serialising the
+    # decoded value again: that text is a fixed point of canonical_json(json.loads(.)), so the
+    # store holds exactly what re-serialising would have written (fibre rows: nested results,
+    # floats, None for infinities)
+    import json
+    import sqlite3
+
+    from kaleidospace.analysis.store import canonical_json
+
+    items = [SweepItem("table.fibre", 7, "anti", c, {"starts": 2, "samples": 1})
+             for c in (0.0, 0.9)]
+    res = run_sweep(items, seed=3, workers=2, progress=False, store=tmp_path / "s.sqlite")
+    assert res.computed == 2 and not res.errors
+    with sqlite3.connect(tmp_path / "s.sqlite") as con:
+        texts = [r[0] for r in con.execute("SELECT result FROM results")]
+    assert len(texts) == 2
+    for text in texts:
+        assert canonical_json(json.loads(text)) == text
+        assert json.loads(text) in res.results

@@ -290,12 +290,15 @@ class ResultStore:
 
     # ----------------------------------------------------------------- access
     def put(self, key: ItemKey, result: Any, *, item_seed: int | None = None,
-            elapsed: float | None = None) -> None:
-        """Write one result and commit at once (replaces an earlier one with the same key)."""
+            elapsed: float | None = None, text: str | None = None) -> None:
+        """Write one result and commit at once (replaces an earlier one with the same key).
+
+        ``text``: ``canonical_json(result)`` when the caller has it already (a sweep worker
+        returns it), so that the result is not serialised a second time."""
         if self.readonly:
             raise StoreError(f"results store {str(self.path)!r} is read-only; cannot store a "
                              "new result (pass a writable --store)")
-        text = canonical_json(result)
+        text = canonical_json(result) if text is None else text
         try:
             with self._con:
                 self._con.execute(

@@ -12,9 +12,12 @@ back as typed values with :func:`kaleidospace.results.from_jsonable`.
 Backends, all giving identical results:
 
 * ``workers=1``: inline in the calling process (debugging, tests);
-* default: a local :class:`concurrent.futures.ProcessPoolExecutor` with at most 2 workers
-  (``spawn`` start method; BLAS/OpenMP pools limited to one thread per worker, so that the
-  workers do not oversubscribe the cores);
+* default: 2 local processes, the calling one and a
+  :class:`concurrent.futures.ProcessPoolExecutor` of ``workers - 1`` spawned workers
+  (``spawn`` start method; BLAS/OpenMP pools limited to one thread per process while it
+  computes, so that they do not oversubscribe the cores). The calling process takes the next
+  item whenever it is free instead of only waiting for the pool: one process fewer imports
+  the package (about 2 s of a core each);
 * ``scheduler="tcp://host:8786"``: the same items submitted to an existing Dask distributed
   cluster (``dask.distributed.Client(address)``); its workers need kaleidospace installed.
 
@@ -45,6 +48,7 @@ Examples
 
 from __future__ import annotations
 
+import collections
 import contextlib
 import contextvars
 import functools
@@ -70,6 +74,7 @@ from ..workers import (
     PARENT_WATCH_INTERVAL,
     THREAD_ENV,
     limit_threads,
+    pool_size,
     spawn_pool,
     watch_parent,
     worker_init,
@@ -233,8 +238,9 @@ def run_sweep(items: Iterable[SweepItem], *, seed: int = 0, workers: int | None 
     seed : int
         Master seed; item seeds are derived from it and the item (see :func:`item_seed`).
     workers : int or None
-        Local pool size (default :data:`DEFAULT_WORKERS`, at most 2); 1 runs inline.
-        Ignored when ``scheduler`` is given.
+        Local processes computing items (default :data:`DEFAULT_WORKERS`, at most 2): this one
+        and ``workers - 1`` spawned workers; 1 runs inline. Ignored when ``scheduler`` is
+        given.
     scheduler : str, dask.distributed.Client or None
         Address of a Dask distributed scheduler (or a Client): run the items there.
     store : ResultStore, path or None
@@ -315,9 +321,9 @@ class _Collector:
                 self.errors[p] = out["error"]
             return
         value = json.loads(out["result"])
-        if self.store is not None:
+        if self.store is not None:   # the worker's canonical text, not serialised again
             self.store.put(self.keys[first], value, item_seed=self.seeds[first],
-                           elapsed=out["elapsed"])
+                           elapsed=out["elapsed"], text=out["result"])
         for p in positions:
             self.results[p] = value
 
@@ -325,7 +331,8 @@ class _Collector:
 def _run_local(n_workers: int, jobs: Sequence[tuple[int, list[int]]], items: list[SweepItem],
                seeds: list[int], targets: dict[str, str], accept: Callable,
                progress_bar: Callable) -> str:
-    """Run the jobs inline (one worker) or on a local process pool; returns the backend.
+    """Run the jobs inline (one worker) or on this process and a local pool of
+    ``n_workers - 1`` workers; returns the backend.
     ``progress_bar(total)``: the progress bar (:func:`_progress` with the sweep's labels)."""
     n_workers = min(n_workers, max(len(jobs), 1))
     if n_workers > 1:
@@ -355,7 +362,7 @@ def shared_pool(workers: int | None = None, scheduler: str | Any | None = None):
     if n <= 1 or scheduler is not None:
         yield None
         return
-    with spawn_pool(n) as pool:
+    with spawn_pool(pool_size(n)) as pool:
         token = _SHARED_POOL.set((n, pool))
         try:
             yield pool
@@ -368,30 +375,86 @@ def _run_pool(n_workers: int, jobs: Sequence[tuple[int, list[int]]], items: list
               progress_bar: Callable) -> None:
     shared = _SHARED_POOL.get()
     with contextlib.ExitStack() as stack:
-        pool = (shared[1] if shared is not None and shared[0] >= n_workers
-                else stack.enter_context(spawn_pool(n_workers)))
-        _run_on(pool, jobs, items, seeds, targets, accept, progress_bar)
+        if shared is not None and shared[0] >= n_workers:
+            size, pool = pool_size(shared[0]), shared[1]
+        else:
+            size = pool_size(n_workers)
+            pool = stack.enter_context(spawn_pool(size))
+        _run_on(pool, size, jobs, items, seeds, targets, accept, progress_bar)
 
 
-def _run_on(pool, jobs: Sequence[tuple[int, list[int]]], items: list[SweepItem],
+def _run_on(pool, size: int, jobs: Sequence[tuple[int, list[int]]], items: list[SweepItem],
             seeds: list[int], targets: dict[str, str], accept: Callable,
             progress_bar: Callable) -> None:
-    """Submit the jobs to ``pool`` and accept the results as they come."""
-    from concurrent.futures import FIRST_COMPLETED, wait
+    """Run the jobs, in their order, on ``pool`` (``size`` workers) and in this process, and
+    accept the results as they come, in this thread (the store's connection belongs to it).
+
+    Each worker has one job at a time: a finished job submits the next one from its
+    done-callback (in the pool's management thread), so the workers do not wait while this
+    process computes a job of its own (on one BLAS thread, as the workers do). A failure to
+    submit (a broken pool) is raised here.
+    """
+    import queue
+    import threading
+
+    from ..homotopy.linalg import single_blas_thread
+
+    todo = collections.deque(first for first, _ in jobs)
+    finished: queue.SimpleQueue = queue.SimpleQueue()   # futures, or an exception to raise
+    lock = threading.Lock()
+    futures: dict[Any, int] = {}
+    stopped = threading.Event()
+
+    def work(first: int) -> tuple:
+        return targets[items[first].kind], to_jsonable(items[first]), seeds[first]
+
+    def next_job() -> int | None:
+        with lock:
+            return todo.popleft() if todo and not stopped.is_set() else None
+
+    def submit_next(_done: Any = None) -> None:
+        first = next_job()
+        if first is None:
+            return
+        try:
+            fut = pool.submit(execute_item, *work(first))
+        except BaseException as exc:  # noqa: BLE001 -- raised in the accepting thread
+            finished.put(exc)
+            return
+        futures[fut] = first
+        fut.add_done_callback(on_done)
+
+    def on_done(fut: Any) -> None:
+        finished.put(fut)
+        submit_next()
+
+    accepted = 0
+
+    def take(fut: Any) -> None:
+        nonlocal accepted
+        if isinstance(fut, BaseException):
+            raise fut
+        accept(futures[fut], fut.result())
+        bar.update(1)
+        accepted += 1
 
     with progress_bar(len(jobs)) as bar:
-        futures = {pool.submit(execute_item, targets[items[first].kind],
-                               to_jsonable(items[first]), seeds[first]): first
-                   for first, _ in jobs}
         try:
-            remaining = set(futures)
-            while remaining:
-                done, remaining = wait(remaining, return_when=FIRST_COMPLETED)
-                for fut in done:
-                    accept(futures[fut], fut.result())
-                    bar.update(1)
+            for _ in range(size):
+                submit_next()
+            while (first := next_job()) is not None:
+                with single_blas_thread():
+                    out = execute_item(*work(first))
+                accept(first, out)
+                bar.update(1)
+                accepted += 1
+                while not finished.empty():
+                    take(finished.get())
+            while accepted < len(jobs):
+                take(finished.get())
         except BaseException:
-            for fut in futures:
+            stopped.set()
+            for fut in list(futures):
                 fut.cancel()
             raise
 

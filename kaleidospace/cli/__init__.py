@@ -22,7 +22,7 @@ import click
 
 from .. import __version__
 from ..errors import ConvergenceError, KaleidospaceError
-from ..workers import DEFAULT_WORKERS, discard_prestarted, prestart_pool
+from ..workers import DEFAULT_WORKERS, discard_prestarted, pool_size, prestart_pool
 
 __all__ = ["cli", "main", "COMMAND_MODULES"]
 
@@ -120,7 +120,7 @@ class _LazyGroup(click.Group):
                 and f"{__name__}.{COMMAND_MODULES[args[0]]}" not in sys.modules):
             n = prestart_workers(list(args[1:]))
             if n is not None:
-                prestart_pool(n, PRESTART[args[0]])
+                prestart_pool(pool_size(n), PRESTART[args[0]])
         return super().resolve_command(ctx, args)
 
     def invoke(self, ctx: click.Context):

@@ -29,7 +29,8 @@ _SCHEDULER = click.option("--scheduler", type=SchedulerAddress(), default=None, 
                           help="Dask distributed scheduler address (e.g. tcp://host:8786); "
                                "default: a local process pool.")
 _WORKERS = click.option("--workers", type=Count(1, 1024), default=None, metavar="K",
-                        help="Local worker processes (default 2; 1 runs inline).")
+                        help="Local processes computing items: this one and K - 1 spawned "
+                             "workers (default 2; 1 runs inline).")
 _STORE = click.option("--store", "store_path", default=None, metavar="FILE",
                       help="Results store (SQLite); default OUT/results.sqlite.")
 _PROGRESS = click.option("--progress/--no-progress", default=True, show_default=True,
