@@ -6,14 +6,18 @@ import numpy as np
 import pytest
 
 from kaleidospace import Configuration, InvalidInputError, KaleidocycleEquations
+from kaleidospace.homotopy.projection import project
 from kaleidospace.homotopy.sampling import (
+    FOLD_MARGIN,
     continue_in_c,
+    continue_in_c_many,
+    creeps_to_fold,
     fibre_random_walk,
     fibre_tangent,
     sample_fibre,
 )
 from kaleidospace.moduli.degeneracy import DEGENERACY_TOL, degeneracy
-from kaleidospace.numerics.hinges import orbit_directions
+from kaleidospace.numerics.hinges import normalise_rows, orbit_directions, random_hinges
 
 RES_BOUND = 1e-12
 
@@ -163,3 +167,31 @@ def test_continuation_in_c_reaches_a_fibre_near_the_end_of_the_image():
     assert res < 1e-11 and abs(Configuration(b, "anti").c - 0.2) < 1e-11
     with pytest.raises(InvalidInputError):
         sample_fibre(8, "anti", 0.0, samples=1, degenerate="drop")
+
+
+def test_fold_test_of_the_continuation_in_c():
+    # successful c's creeping geometrically (ratio 1/4) towards a fold at 0.5
+    creep = [0.5 - 0.1 * 0.25 ** k for k in range(5)]
+    assert creeps_to_fold(creep, 0.75)                  # c1 far beyond the limit 0.5
+    assert not creeps_to_fold(creep[:3], 0.75)          # too few steps to tell
+    tail = 0.5 - creep[-1]                              # what the extrapolation still predicts
+    assert not creeps_to_fold(creep, 0.5 + 0.5 * FOLD_MARGIN * tail)   # c1 near the limit
+    assert creeps_to_fold([-c for c in creep], -0.75)   # the same downwards
+    steady = [0.1 * k for k in range(5)]                # steps that do not shrink
+    assert not creeps_to_fold(steady, 0.75)
+    assert not creeps_to_fold([0.0, 0.1, 0.15, 0.175, 0.1875], 0.75)   # ratio 1/2: not below
+
+
+def test_continuation_into_an_empty_fibre_fails_for_every_start():
+    # c = 0.5 > c*_7 = 0.29538856...: the fibre of M_7^- is empty; every start creeps towards
+    # the fold at c*_7 and ends failed (the fold test stops it before its step falls to 1e-5)
+    free = KaleidocycleEquations(7, "anti")
+    rng = np.random.default_rng(2)
+    starts = []
+    for _ in range(4):
+        r = free.split(project(free, free.join(random_hinges(7, rng))).x)
+        starts.append((normalise_rows(r[0]), float(r[1])))
+    out = continue_in_c_many(np.array([b for b, _ in starts]), "anti",
+                             np.array([c for _, c in starts]), 0.5)
+    assert [b is None for b, _ in out] == [True] * 4
+    assert all(res == float("inf") for _, res in out)

@@ -11,7 +11,8 @@ sources, in this order, until ``samples`` of them are found:
    ``max_starts`` of them;
 3. ``continuation_starts`` random points of :math:`\mathcal M_N` (start k from
    ``default_rng([seed, 1, k])``, projected with c free) continued in c to the target
-   (:func:`continue_in_c`: secant predictor, Newton corrector, adaptive step) -- this reaches
+   (:func:`continue_in_c`: secant predictor, Newton corrector, adaptive step; a start that
+   creeps towards a fold of :math:`\pi_c` short of the target ends failed) -- this reaches
    fibres near the ends of the image of :math:`\pi_c`, where direct projection rarely converges.
 
 The starts of each source run in batches (:func:`kaleidospace.homotopy.projection.project_many`,
@@ -58,6 +59,7 @@ from __future__ import annotations
 
 import time
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -82,13 +84,19 @@ from .newton import NewtonOptions
 from .projection import project, project_many
 
 __all__ = ["FibreSample", "FibreWalk", "sample_fibre", "continue_in_c", "continue_in_c_many",
-           "fibre_random_walk",
-           "fibre_tangent", "SAMPLING_OPTIONS", "ACCEPT_TOL", "DEGENERATE_POLICIES"]
+           "creeps_to_fold", "fibre_random_walk", "fibre_tangent", "SAMPLING_OPTIONS",
+           "ACCEPT_TOL", "DEGENERATE_POLICIES", "FOLD_STEPS", "FOLD_RATIO", "FOLD_MARGIN"]
 
 #: Newton options of the projections (a random start needs more than the default 30 iterations)
 SAMPLING_OPTIONS = NewtonOptions(atol=1e-13, max_iters=50)
 #: a projected point is accepted when its fibre residual max |F| is at most this
 ACCEPT_TOL = 1e-11
+#: the fold test of a continuation in c (:func:`creeps_to_fold`): FOLD_STEPS ratios of
+#: successive successful increments, each below FOLD_RATIO, and c1 beyond the extrapolated
+#: limit by more than FOLD_MARGIN times the distance to it
+FOLD_STEPS = 2
+FOLD_RATIO = 0.5
+FOLD_MARGIN = 10.0
 #: the values of ``degenerate`` in :func:`sample_fibre`
 DEGENERATE_POLICIES = ("count", "keep", "exclude")
 
@@ -129,7 +137,9 @@ def continue_in_c(hinges: np.ndarray, orientation: str, c0: float, c1: float,
     """Continue a point of the fibre at ``c0`` to the fibre at ``c1``.
 
     Secant predictor in c, Newton corrector on the fibre system, step 0.05 adapted (x1.5 after
-    a success up to 0.2, halved after a failure down to 1e-5), a final Newton polish at c1.
+    a success up to 0.2, halved after a failure down to 1e-5), a final Newton polish at c1. A
+    start also ends failed when, after a failed step, it creeps towards a fold of pi_c short
+    of c1 (:func:`creeps_to_fold`).
     Returns (hinges at c1, their fibre residual), or (None, inf) when the continuation fails.
     The one-start form of :func:`continue_in_c_many`.
     """
@@ -155,6 +165,7 @@ def continue_in_c_many(hinges: np.ndarray, orientation: str, c0: np.ndarray, c1:
     failed = np.zeros(kk, dtype=bool)
     fibre = KaleidocycleEquations(n, orientation, c=c1)
     corrector = NewtonOptions(atol=1e-12, max_iters=8, stagnation_window=2)
+    reached: list[list[float]] = [[float(v)] for v in c]   # c after each successful step
     for _ in range(max_solves):
         idx = np.flatnonzero(~failed & (c != c1))
         if idx.size == 0:
@@ -174,9 +185,10 @@ def continue_in_c_many(hinges: np.ndarray, orientation: str, c0: np.ndarray, c1:
                 prev_b[i], prev_c[i] = bs[i], c[i]
                 bs[i], c[i] = normalise_rows(rs[j].x.reshape(n, 3)), c_next[j]
                 h[i] = min(1.5 * h[i], 0.2)
+                reached[i].append(float(c[i]))
             else:
                 h[i] *= 0.5
-                failed[i] = h[i] < 1e-5
+                failed[i] = h[i] < 1e-5 or creeps_to_fold(reached[i], c1)
     out: list[tuple[np.ndarray | None, float]] = [(None, float("inf"))] * kk
     done = np.flatnonzero(~failed & (c == c1))
     if done.size:
@@ -187,6 +199,27 @@ def continue_in_c_many(hinges: np.ndarray, orientation: str, c0: np.ndarray, c1:
                 bb = normalise_rows(r.x.reshape(n, 3))
                 out[i] = (bb, float(np.max(np.abs(fibre.residual(fibre.join(bb))))))
     return out
+
+
+def creeps_to_fold(reached: Sequence[float], c1: float) -> bool:
+    """True when a continuation towards ``c1`` creeps towards a fold of pi_c short of it: the
+    increments of its last :data:`FOLD_STEPS` + 1 successful steps (``reached``: c after each,
+    the start first) shrink, each by a factor below :data:`FOLD_RATIO`, and their geometric
+    extrapolation ends short of ``c1`` by more than :data:`FOLD_MARGIN` times the distance it
+    still predicts. Such a path cannot pass the fold; halving its step down to 1e-5 would only
+    bring it closer (about half of the solves of a continuation into an empty fibre)."""
+    if len(reached) < FOLD_STEPS + 2:
+        return False
+    sign = 1.0 if c1 >= reached[-1] else -1.0
+    steps = [sign * (b - a) for a, b in zip(reached[-FOLD_STEPS - 2:-1],
+                                            reached[-FOLD_STEPS - 1:], strict=True)]
+    if min(steps) <= 0:
+        return False
+    ratios = [b / a for a, b in zip(steps[:-1], steps[1:], strict=True)]
+    if max(ratios) >= FOLD_RATIO:
+        return False
+    ahead = steps[-1] * ratios[-1] / (1.0 - ratios[-1])    # sum of the geometric tail
+    return sign * (c1 - reached[-1]) > FOLD_MARGIN * ahead
 
 
 # ---------------------------------------------------------------------------- sampling
