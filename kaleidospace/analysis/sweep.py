@@ -412,7 +412,7 @@ def _run_on(pool, size: int, jobs: Sequence[tuple[int, list[int]]], items: list[
         with lock:
             return todo.popleft() if todo and not stopped.is_set() else None
 
-    def submit_next(_done: Any = None) -> None:
+    def submit_next() -> None:
         first = next_job()
         if first is None:
             return
@@ -421,7 +421,8 @@ def _run_on(pool, size: int, jobs: Sequence[tuple[int, list[int]]], items: list[
         except BaseException as exc:  # noqa: BLE001 -- raised in the accepting thread
             finished.put(exc)
             return
-        futures[fut] = first
+        with lock:
+            futures[fut] = first
         fut.add_done_callback(on_done)
 
     def on_done(fut: Any) -> None:
@@ -454,7 +455,9 @@ def _run_on(pool, size: int, jobs: Sequence[tuple[int, list[int]]], items: list[
                 take(finished.get())
         except BaseException:
             stopped.set()
-            for fut in list(futures):
+            with lock:
+                submitted = list(futures)
+            for fut in submitted:
                 fut.cancel()
             raise
 

@@ -24,7 +24,7 @@ from .. import __version__
 from ..errors import ConvergenceError, KaleidospaceError
 from ..workers import DEFAULT_WORKERS, discard_prestarted, pool_size, prestart_pool
 
-__all__ = ["cli", "main", "COMMAND_MODULES"]
+__all__ = ["cli", "main", "COMMAND_MODULES", "COMMAND_SUMMARIES", "short_help"]
 
 #: command name -> module of this package defining it (in its ``COMMANDS``)
 COMMAND_MODULES = {
@@ -87,11 +87,12 @@ PRESTART = {"table": ("kaleidospace.analysis",), "verify": ("kaleidospace.analys
 
 
 def prestart_workers(args: list[str]) -> int | None:
-    """The local pool size a sweep command with these arguments will use, read off them before
-    they are parsed (``--workers K``, default 2), or None when it uses no local pool (``--help``,
-    ``--scheduler``, one worker), asks for more workers than there are cores, or the arguments
-    do not say clearly. Only a guess for
-    :func:`~kaleidospace.workers.prestart_pool`: a pool the sweep does not take over is ended."""
+    """The local processes K a sweep command with these arguments will compute on (this one
+    and a pool of K - 1 workers), read off them before they are parsed (``--workers K``,
+    default 2), or None when it uses no local pool (``--help``, ``--scheduler``, one worker),
+    asks for more workers than there are cores, or the arguments do not say clearly. Only a
+    guess for :func:`~kaleidospace.workers.prestart_pool`: a pool the sweep does not take over
+    is ended."""
     n = DEFAULT_WORKERS
     for i, arg in enumerate(args):
         if arg in ("-h", "--help") or arg.startswith("--scheduler"):

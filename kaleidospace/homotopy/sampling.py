@@ -206,8 +206,11 @@ def creeps_to_fold(reached: Sequence[float], c1: float) -> bool:
     increments of its last :data:`FOLD_STEPS` + 1 successful steps (``reached``: c after each,
     the start first) shrink, each by a factor below :data:`FOLD_RATIO`, and their geometric
     extrapolation ends short of ``c1`` by more than :data:`FOLD_MARGIN` times the distance it
-    still predicts. Such a path cannot pass the fold; halving its step down to 1e-5 would only
-    bring it closer (about half of the solves of a continuation into an empty fibre)."""
+    still predicts. Such a path creeps towards a fold it cannot pass, and halving its step down
+    to 1e-5 would only bring it closer (in ``table --n 6:9``, the continuations into empty
+    fibres spent half of their solves within 1e-3 of the fold). A heuristic of cost only: on
+    the tables checked (501 rows, N = 6..18) no start that reaches c1 meets it, so the results
+    are those without it."""
     if len(reached) < FOLD_STEPS + 2:
         return False
     sign = 1.0 if c1 >= reached[-1] else -1.0
