@@ -62,8 +62,9 @@ def _prepare(out: str, store_path: str | None) -> tuple[Path, ResultStore]:
 
 
 #: the report writers' module (matplotlib and the figures: about 1 s to import), imported in
-#: a background thread while the sweep runs (the main process only waits for its workers then)
-#: instead of before it
+#: a background thread while the sweep runs instead of before it: the worker already has its
+#: first item then, and the import shares this process with this process's own items (before
+#: the sweep it delayed the first submission; after it, the worker would wait idle)
 REPORT_MODULE = "kaleidospace.viz.report"
 
 
